@@ -1,0 +1,290 @@
+//! The classic minray shading model: Heckbert's `intersect` and `trace`.
+//!
+//! At a hit, with `N` the unit normal facing the incoming ray (flipped when the ray is
+//! inside, which also inverts `ir`):
+//!
+//! ```text
+//! colour = kd * sphere_colour * (ambient + sum over visible lights of kl_l * light_colour * (N.L))
+//!        + ks * reflected + kt * refracted + kl * sphere_colour
+//! ```
+//!
+//! and a ray that hits nothing sees `ambient`. Each term is computed in the listing's own
+//! operation order (see [`crate::vector`] for `vdot`, `vcomb` and `vunit`):
+//!
+//! ```text
+//! inner   = vcomb(kd, color, vcomb(kl, sphere_colour, black))     // (0 + kl*C) + kd*color
+//! kso     = vcomb(ks, trace(reflected ray), inner)                 // inner + ks*R
+//! result  = vcomb(kt, trace(refracted ray) or black, kso)          // kso + kt*T
+//! ```
+//!
+//! C leaves the order of function arguments open, and the listing reads the global `U`
+//! (the sphere's colour) after recursive calls that overwrite it; it works because gcc on
+//! x86-64 evaluates the `kd`/`kl` terms first. This port has no globals, so the question
+//! does not arise: it computes what that evaluation order computes.
+//!
+//! Two shortcuts the original does not take, both proved harmless by the byte-identical
+//! tests: a reflected ray is traced only when `ks != 0` and a refracted one only when
+//! `kt != 0` (the original adds `0 * R`, which equals `+0` for the finite colours trace
+//! returns, and `x + 0 == x`), and lights are the spheres with `kl != 0` (for the others
+//! `e = 0 * (N.L)` is never `> 0`).
+
+use crate::hit_strategy::HitStrategy;
+use crate::variant::RootRules;
+use crate::{Real, Scene, Sphere, Vec3};
+
+/// Traces rays through a minray scene with one constant set and hit strategy.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ClassicTracer<'s, R> {
+    spheres: &'s [Sphere<R>],
+    ambient: Vec3<R>,
+    rules: RootRules<R>,
+    strategy: HitStrategy,
+}
+
+impl<'s, R: Real> ClassicTracer<'s, R> {
+    pub(crate) fn new(scene: &Scene<'s, R>, rules: RootRules<R>, strategy: HitStrategy) -> Self {
+        Self {
+            spheres: scene.spheres,
+            ambient: scene.ambient,
+            rules,
+            strategy,
+        }
+    }
+
+    /// minray's `intersect`: the nearest accepted hit as (sphere index, distance).
+    ///
+    /// Spheres are tested last to first and a hit must be strictly nearer than the best so
+    /// far, so of two equally near spheres the later one in the file wins, as in the C.
+    #[inline]
+    pub(crate) fn intersect(&self, origin: Vec3<R>, dir: Vec3<R>) -> Option<(usize, R)> {
+        let mut best = None;
+        let mut tmin = self.rules.initial_tmin;
+        for (index, sphere) in self.spheres.iter().enumerate().rev() {
+            let u = sphere.minray_root(origin, dir, &self.rules, self.strategy);
+            if self.rules.accepts(u) && u < tmin {
+                best = Some(index);
+                tmin = u;
+            }
+        }
+        best.map(|index| (index, tmin))
+    }
+
+    /// minray's `trace`: the colour seen along `origin + t * dir` with `level` bounces left
+    /// (0 gives black, 1 primary rays only).
+    ///
+    /// Recursion is bounded by `level`, which [`crate::Renderer`] checks against
+    /// [`crate::MAX_DEPTH`]; each level holds one frame, so the worst-case stack is `level`
+    /// frames of this function.
+    pub(crate) fn trace(&self, level: u32, origin: Vec3<R>, dir: Vec3<R>) -> Vec3<R> {
+        let Some(level) = level.checked_sub(1) else {
+            return Vec3::ZERO;
+        };
+        let Some((index, tmin)) = self.intersect(origin, dir) else {
+            return self.ambient;
+        };
+        let Some(sphere) = self.spheres.get(index) else {
+            return self.ambient; // unreachable: `intersect` returns indices into `spheres`
+        };
+        let m = &sphere.material;
+        let mut eta = m.refractive_index;
+        let point = origin.add_scaled(tmin, dir);
+        // minray's normal points from the hit point to the centre: inward for a ray from
+        // outside, so `cos` is negative there and the flip below turns it outward.
+        let mut normal = (sphere.centre - point).unit();
+        let mut cos = -dir.dot(normal);
+        if cos < R::ZERO {
+            normal = normal.negated();
+            eta = R::ONE / eta;
+            cos = -cos;
+        }
+        // Where secondary rays start: the hit point itself (the original) or the point moved
+        // a few ULPs off the surface, to the side each ray leaves from (robust).
+        let (outside, inside) = match self.strategy {
+            HitStrategy::Original => (point, point),
+            HitStrategy::Robust => (
+                offset_point(point, normal),
+                offset_point(point, normal.negated()),
+            ),
+        };
+
+        let mut light = self.ambient;
+        for (l, lamp) in self.spheres.iter().enumerate().rev() {
+            if lamp.material.emission == R::ZERO {
+                continue;
+            }
+            let towards = (lamp.centre - outside).unit();
+            let e = lamp.material.emission * normal.dot(towards);
+            if e > R::ZERO && self.intersect(outside, towards).map(|hit| hit.0) == Some(l) {
+                light = light.add_scaled(e, lamp.colour);
+            }
+        }
+        let light = light.filtered_by(sphere.colour);
+
+        let inner = Vec3::ZERO
+            .add_scaled(m.emission, sphere.colour)
+            .add_scaled(m.diffuse, light);
+        let with_reflection = if m.specular == R::ZERO {
+            inner
+        } else {
+            let reflected = dir.add_scaled(R::from_i32(2) * cos, normal);
+            inner.add_scaled(m.specular, self.trace(level, outside, reflected))
+        };
+        if m.transmission == R::ZERO {
+            return with_reflection;
+        }
+        // Snell's law: e is cos^2 of the refracted angle; e <= 0 is total internal reflection.
+        let e = R::ONE - eta * eta * (R::ONE - cos * cos);
+        let refracted = if e > R::ZERO {
+            let bend = Vec3::ZERO.add_scaled(eta * cos - e.sqrt(), normal);
+            self.trace(level, inside, bend.add_scaled(eta, dir))
+        } else {
+            Vec3::ZERO
+        };
+        with_reflection.add_scaled(m.transmission, refracted)
+    }
+}
+
+/// `point` moved off the surface to the side `normal` faces.
+fn offset_point<R: Real>(point: Vec3<R>, normal: Vec3<R>) -> Vec3<R> {
+    Vec3::new(
+        point.x.offset_from_surface(normal.x),
+        point.y.offset_from_surface(normal.y),
+        point.z.offset_from_surface(normal.z),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Material, MinrayVariant};
+
+    const WHITE: Vec3<f64> = Vec3::new(1.0, 1.0, 1.0);
+
+    fn tracer<'s>(scene: &Scene<'s, f64>) -> ClassicTracer<'s, f64> {
+        ClassicTracer::new(
+            scene,
+            MinrayVariant::Card.root_rules(),
+            HitStrategy::Original,
+        )
+    }
+
+    #[test]
+    fn miss_sees_ambient_and_depth_zero_is_black() {
+        let none: [Sphere<f64>; 0] = [];
+        let scene = Scene::new(&none, Vec3::new(0.1, 0.2, 0.3), 25.0);
+        let t = tracer(&scene);
+        let d = Vec3::new(0.0, 1.0, 0.0);
+        assert_eq!(t.trace(1, Vec3::ZERO, d), scene.ambient);
+        assert_eq!(t.trace(0, Vec3::ZERO, d), Vec3::ZERO);
+    }
+
+    #[test]
+    fn lambert_term_under_one_light_is_analytic() {
+        // A white diffuse sphere at y = 5 lit by a small light straight above it: its top
+        // sees N.L = 1, so colour = kd * (ambient + kl * light colour).
+        let spheres = [
+            Sphere::new(
+                Vec3::new(0.0, 5.0, 0.0),
+                WHITE,
+                1.0,
+                Material::new(0.5, 0.0, 0.0, 0.0, 1.0),
+            ),
+            Sphere::new(
+                Vec3::new(0.0, 5.0, 10.0),
+                WHITE,
+                0.1,
+                Material::new(0.0, 0.0, 0.0, 0.8, 1.0),
+            ),
+        ];
+        let scene = Scene::new(&spheres, Vec3::new(0.1, 0.1, 0.1), 25.0);
+        let t = tracer(&scene);
+        // A ray straight down onto the top of the sphere, from below the light.
+        let c = t.trace(1, Vec3::new(0.0, 5.0, 3.0), Vec3::new(0.0, 0.0, -1.0));
+        assert!((c.x - 0.5 * (0.1 + 0.8)).abs() < 1e-12, "{c:?}");
+        // The point facing the eye has the light behind its horizon (N.L < 0): ambient only.
+        let front = t.trace(1, Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0));
+        assert!((front.x - 0.5 * 0.1).abs() < 1e-12, "{front:?}");
+    }
+
+    #[test]
+    fn occluder_casts_a_shadow() {
+        let big = Sphere::new(
+            Vec3::new(0.0, 5.0, 0.0),
+            WHITE,
+            1.0,
+            Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
+        );
+        let small = Sphere::new(
+            Vec3::new(0.0, 5.0, 2.5),
+            WHITE,
+            0.8,
+            Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
+        );
+        let lamp = Sphere::new(
+            Vec3::new(0.0, 5.0, 10.0),
+            WHITE,
+            0.1,
+            Material::new(0.0, 0.0, 0.0, 1.0, 1.0),
+        );
+        // The ray meets the big sphere at (0, 4.4, 0.8), below the small one; the line from
+        // there to the lamp passes 0.49 from the small sphere's centre, inside its radius.
+        let (origin, dir) = (Vec3::new(0.0, 3.0, 0.8), Vec3::new(0.0, 1.0, 0.0));
+        let lit = [big, lamp];
+        let lit_scene = Scene::new(&lit, Vec3::ZERO, 25.0);
+        assert!(tracer(&lit_scene).trace(1, origin, dir).x > 0.7);
+        let shadowed = [big, small, lamp];
+        let scene = Scene::new(&shadowed, Vec3::ZERO, 25.0);
+        assert_eq!(tracer(&scene).trace(1, origin, dir), Vec3::ZERO);
+    }
+
+    #[test]
+    fn mirror_reflects_what_is_behind_the_eye() {
+        // A perfect mirror (ks = 1) facing the eye reflects the ray straight back; behind the
+        // eye there is a red emitter.
+        let spheres = [
+            Sphere::new(
+                Vec3::new(0.0, 5.0, 0.0),
+                WHITE,
+                1.0,
+                Material::new(0.0, 1.0, 0.0, 0.0, 1.0),
+            ),
+            Sphere::new(
+                Vec3::new(0.0, -5.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                1.0,
+                Material::new(0.0, 0.0, 0.0, 1.0, 1.0),
+            ),
+        ];
+        let scene = Scene::new(&spheres, Vec3::ZERO, 25.0);
+        let t = tracer(&scene);
+        assert_eq!(t.trace(1, Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0)), Vec3::ZERO);
+        assert_eq!(
+            t.trace(2, Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0)),
+            Vec3::new(1.0, 0.0, 0.0)
+        );
+    }
+
+    #[test]
+    fn glass_passes_the_ray_straight_through_at_normal_incidence() {
+        // kt = 1 glass sphere on the axis, red emitter behind it: at normal incidence the ray
+        // is not bent (Snell), so two refractions later it reaches the emitter.
+        let spheres = [
+            Sphere::new(
+                Vec3::new(0.0, 20.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                1.0,
+                Material::new(0.0, 0.0, 0.0, 1.0, 1.0),
+            ),
+            Sphere::new(
+                Vec3::new(0.0, 5.0, 0.0),
+                WHITE,
+                1.0,
+                Material::new(0.0, 0.0, 1.0, 0.0, 1.5),
+            ),
+        ];
+        let scene = Scene::new(&spheres, Vec3::ZERO, 25.0);
+        let t = tracer(&scene);
+        let c = t.trace(3, Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0));
+        assert!((c.x - 1.0).abs() < 1e-12 && c.y == 0.0, "{c:?}");
+    }
+}

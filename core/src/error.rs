@@ -1,0 +1,160 @@
+//! What can be wrong with a scene, its settings or the caller's buffers.
+
+use core::fmt;
+
+/// The names of a minray sphere's twelve numbers, in the listing's order; a
+/// [`SceneError`] names a field by its index here.
+pub const SPHERE_FIELDS: [&str; 12] = [
+    "x", "y", "z", "red", "green", "blue", "radius", "kd", "ks", "kt", "kl", "ir",
+];
+
+/// A scene or render setting the renderer refuses, found before any pixel is computed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum SceneError {
+    /// A picture side is zero.
+    EmptyPicture {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+    },
+    /// A picture side exceeds [`crate::MAX_SIDE`].
+    PictureTooLarge {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// The limit.
+        max: u32,
+    },
+    /// The angle of view (degrees) is not strictly between 0 and 180.
+    AngleOfView(f64),
+    /// The recursion depth exceeds [`crate::MAX_DEPTH`].
+    DepthTooLarge {
+        /// Requested depth.
+        depth: u32,
+        /// The limit.
+        max: u32,
+    },
+    /// The ambient colour has a NaN or infinite component.
+    NonFiniteAmbient,
+    /// A sphere's number is NaN or infinite.
+    NonFinite {
+        /// Index of the sphere in the scene.
+        sphere: usize,
+        /// Index of the number in [`SPHERE_FIELDS`].
+        field: usize,
+    },
+    /// A sphere's radius is negative.
+    NegativeRadius {
+        /// Index of the sphere in the scene.
+        sphere: usize,
+        /// The radius given.
+        radius: f64,
+    },
+    /// A transparent sphere (`kt != 0`) has an index of refraction that is not positive.
+    RefractiveIndex {
+        /// Index of the sphere in the scene.
+        sphere: usize,
+        /// The index given.
+        ior: f64,
+    },
+    /// More spheres than a fixed-capacity buffer holds.
+    TooManySpheres {
+        /// The buffer's capacity.
+        capacity: usize,
+    },
+    /// The caller's row buffer is shorter than the picture is wide.
+    RowBufferTooShort {
+        /// Pixels a row needs.
+        width: u32,
+        /// Pixels the buffer has.
+        len: usize,
+    },
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::EmptyPicture { width, height } => {
+                write!(
+                    f,
+                    "picture size {width}x{height}: both sides must be at least 1"
+                )
+            }
+            Self::PictureTooLarge { width, height, max } => {
+                write!(
+                    f,
+                    "picture size {width}x{height}: sides are limited to {max}"
+                )
+            }
+            Self::AngleOfView(aov) => write!(
+                f,
+                "angle of view {aov}: must be strictly between 0 and 180 degrees"
+            ),
+            Self::DepthTooLarge { depth, max } => {
+                write!(f, "depth {depth}: the recursion depth is limited to {max}")
+            }
+            Self::NonFiniteAmbient => f.write_str("ambient colour: must be finite numbers"),
+            Self::NonFinite { sphere, field } => write!(
+                f,
+                "sphere {}, {}: must be a finite number",
+                sphere + 1,
+                field_name(field)
+            ),
+            Self::NegativeRadius { sphere, radius } => {
+                write!(f, "sphere {}, radius: {radius} is negative", sphere + 1)
+            }
+            Self::RefractiveIndex { sphere, ior } => write!(
+                f,
+                "sphere {}, ir: {ior} must be positive for a transparent sphere (kt != 0)",
+                sphere + 1
+            ),
+            Self::TooManySpheres { capacity } => {
+                write!(f, "too many spheres: this build holds at most {capacity}")
+            }
+            Self::RowBufferTooShort { width, len } => write!(
+                f,
+                "row buffer of {len} pixels is shorter than the picture width {width}"
+            ),
+        }
+    }
+}
+
+fn field_name(field: usize) -> &'static str {
+    SPHERE_FIELDS.get(field).copied().unwrap_or("?")
+}
+
+impl core::error::Error for SceneError {}
+
+/// Why a render stopped.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RenderError<E> {
+    /// The scene or settings were refused before rendering began.
+    Scene(SceneError),
+    /// The sink failed on a row; rendering stopped there.
+    Sink {
+        /// The row being delivered.
+        row: u32,
+        /// The sink's error.
+        error: E,
+    },
+}
+
+impl<E> From<SceneError> for RenderError<E> {
+    fn from(e: SceneError) -> Self {
+        Self::Scene(e)
+    }
+}
+
+impl<E: fmt::Display> fmt::Display for RenderError<E> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Scene(e) => e.fmt(f),
+            Self::Sink { row, error } => write!(f, "output failed at row {row}: {error}"),
+        }
+    }
+}
+
+impl<E: fmt::Debug + fmt::Display> core::error::Error for RenderError<E> {}

@@ -1,0 +1,262 @@
+//! minray's only primitive: a sphere with its five material coefficients.
+
+use crate::hit_strategy::HitStrategy;
+use crate::variant::RootRules;
+use crate::{Real, Vec3};
+
+/// The classic model's material: minray's five numbers.
+///
+/// A sphere with `emission != 0` is a light (minray has no other kind).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Material<R> {
+    /// `kd`: weight of the diffusely lit surface colour.
+    #[doc(alias = "kd")]
+    pub diffuse: R,
+    /// `ks`: weight of the mirror reflection.
+    #[doc(alias = "ks")]
+    pub specular: R,
+    /// `kt`: weight of the refracted (transmitted) ray.
+    #[doc(alias = "kt")]
+    pub transmission: R,
+    /// `kl`: light emitted; also the sphere's strength as a light source.
+    #[doc(alias = "kl")]
+    pub emission: R,
+    /// `ir`: index of refraction.
+    #[doc(alias = "ir")]
+    pub refractive_index: R,
+}
+
+impl<R> Material<R> {
+    /// A material from minray's `kd ks kt kl ir`, in that order.
+    pub const fn new(diffuse: R, specular: R, transmission: R, emission: R, ior: R) -> Self {
+        Self {
+            diffuse,
+            specular,
+            transmission,
+            emission,
+            refractive_index: ior,
+        }
+    }
+}
+
+/// A sphere of minray's scene.
+///
+/// ```
+/// use cardray::{Material, Sphere, Vec3};
+/// // The listing's glass sphere, as a `static`.
+/// static GLASS: Sphere<f64> = Sphere::new(
+///     Vec3::new(0.0, 6.0, 0.5),
+///     Vec3::new(1.0, 1.0, 1.0),
+///     0.9,
+///     Material::new(0.05, 0.2, 0.85, 0.0, 1.7),
+/// );
+/// // The same from minray's row of twelve numbers.
+/// static SAME: Sphere<f64> =
+///     Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]);
+/// assert_eq!(GLASS, SAME);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sphere<R> {
+    /// Centre.
+    pub centre: Vec3<R>,
+    /// Surface colour, also the light's colour when it emits.
+    pub colour: Vec3<R>,
+    /// Radius (non-negative).
+    pub radius: R,
+    /// The classic model's coefficients.
+    pub material: Material<R>,
+}
+
+impl<R: Copy> Sphere<R> {
+    /// A sphere from its parts.
+    pub const fn new(centre: Vec3<R>, colour: Vec3<R>, radius: R, material: Material<R>) -> Self {
+        Self {
+            centre,
+            colour,
+            radius,
+            material,
+        }
+    }
+
+    /// A sphere from minray's twelve numbers in the listing's order:
+    /// `x y z  r g b  radius  kd ks kt kl ir`.
+    pub const fn from_minray(n: [R; 12]) -> Self {
+        Self::new(
+            Vec3::new(n[0], n[1], n[2]),
+            Vec3::new(n[3], n[4], n[5]),
+            n[6],
+            Material::new(n[7], n[8], n[9], n[10], n[11]),
+        )
+    }
+}
+
+impl<R: Real> Sphere<R> {
+    /// Converts a sphere from `f64` with [`Real::from_f64`].
+    pub fn from_f64(s: &Sphere<f64>) -> Self {
+        let m = &s.material;
+        Self::new(
+            Vec3::from_f64(s.centre),
+            Vec3::from_f64(s.colour),
+            R::from_f64(s.radius),
+            Material::new(
+                R::from_f64(m.diffuse),
+                R::from_f64(m.specular),
+                R::from_f64(m.transmission),
+                R::from_f64(m.emission),
+                R::from_f64(m.refractive_index),
+            ),
+        )
+    }
+
+    /// The root minray's `intersect` compares with `tmin`, for the ray `origin + t * dir`
+    /// (`dir` unit length).
+    ///
+    /// With `U = centre - origin` and `b = D.U`, the roots are `b ± sqrt(b*b - U.U + r*r)`.
+    /// When there is no real root, `sqrt(...)` is replaced by `rules.no_root`. The near root
+    /// is taken if it exceeds `rules.near_root_above`, else the far one. The caller accepts
+    /// the result with [`RootRules::accepts`] and `u < tmin`; nothing here rejects it, which
+    /// is what lets the listing's sky quirk through (see [`crate::MinrayVariant`]).
+    #[inline]
+    pub fn minray_root(
+        &self,
+        origin: Vec3<R>,
+        dir: Vec3<R>,
+        rules: &RootRules<R>,
+        strategy: HitStrategy,
+    ) -> R {
+        let to_centre = self.centre - origin;
+        let b = dir.dot(to_centre);
+        let r2 = self.radius * self.radius;
+        let (near, far) = match strategy {
+            HitStrategy::Original => {
+                let disc = b * b - to_centre.dot(to_centre) + r2;
+                let u = if disc > R::ZERO {
+                    disc.sqrt()
+                } else {
+                    rules.no_root
+                };
+                (b - u, b + u)
+            }
+            HitStrategy::Robust => {
+                // The distance from the centre to the ray's line, squared, without b*b - U.U.
+                let off_line = to_centre - dir * b;
+                let disc = r2 - off_line.dot(off_line);
+                if disc > R::ZERO {
+                    // Roots of t^2 - 2bt + c = 0: q = b + sign(b) sqrt(disc) and c / q.
+                    let root = disc.sqrt();
+                    let c = to_centre.dot(to_centre) - r2;
+                    if b >= R::ZERO {
+                        let q = b + root;
+                        (c / q, q)
+                    } else {
+                        let q = b - root;
+                        (q, c / q)
+                    }
+                } else {
+                    (b - rules.no_root, b + rules.no_root)
+                }
+            }
+        };
+        if near > rules.near_root_above {
+            near
+        } else {
+            far
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::MinrayVariant;
+
+    const UNIT_AT_5: Sphere<f64> = Sphere::new(
+        Vec3::new(0.0, 5.0, 0.0),
+        Vec3::new(1.0, 1.0, 1.0),
+        1.0,
+        Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
+    );
+
+    fn root(s: &Sphere<f64>, o: Vec3<f64>, d: Vec3<f64>, v: MinrayVariant, h: HitStrategy) -> f64 {
+        s.minray_root(o, d, &v.root_rules(), h)
+    }
+
+    #[test]
+    fn front_sphere_gives_the_near_root_in_both_strategies() {
+        let (o, d) = (Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0));
+        for h in [HitStrategy::Original, HitStrategy::Robust] {
+            assert_eq!(root(&UNIT_AT_5, o, d, MinrayVariant::Card, h), 4.0);
+        }
+    }
+
+    #[test]
+    fn origin_inside_gives_the_far_root() {
+        let (o, d) = (Vec3::new(0.0, 5.0, 0.0), Vec3::new(0.0, 0.0, 1.0));
+        for h in [HitStrategy::Original, HitStrategy::Robust] {
+            assert_eq!(root(&UNIT_AT_5, o, d, MinrayVariant::Card, h), 1.0);
+        }
+    }
+
+    #[test]
+    fn off_axis_roots_match_the_analytic_chord() {
+        // Ray along y at height z = 0.6: enters at y = 5 - 0.8.
+        let (o, d) = (Vec3::new(0.0, 0.0, 0.6), Vec3::new(0.0, 1.0, 0.0));
+        for h in [HitStrategy::Original, HitStrategy::Robust] {
+            let u = root(&UNIT_AT_5, o, d, MinrayVariant::Listing, h);
+            assert!((u - 4.2).abs() < 1e-14, "{h:?}: {u}");
+        }
+    }
+
+    #[test]
+    fn a_miss_yields_the_sentinel_arithmetic() {
+        // Missing a sphere ahead: b - u with u = no_root is negative, so b + no_root results;
+        // the caller rejects it against the initial tmin (card) ...
+        let (o, d) = (Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0));
+        let card = root(&UNIT_AT_5, o, d, MinrayVariant::Card, HitStrategy::Original);
+        assert_eq!(card, 1e31);
+        assert!(card >= MinrayVariant::Card.root_rules::<f64>().initial_tmin);
+        // ... and behind the ray, the listing's far "root" b + 10000 is below tmin: the sky.
+        let away = Vec3::new(0.0, -1.0, 0.0);
+        for h in [HitStrategy::Original, HitStrategy::Robust] {
+            let u = root(
+                &UNIT_AT_5,
+                Vec3::new(0.0, 0.0, 3.0),
+                away,
+                MinrayVariant::Listing,
+                h,
+            );
+            assert_eq!(u, 10000.0 - 5.0);
+        }
+    }
+
+    #[test]
+    fn tangent_ray_counts_as_no_root() {
+        let (o, d) = (Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 1.0, 0.0));
+        let u = root(&UNIT_AT_5, o, d, MinrayVariant::Card, HitStrategy::Original);
+        assert_eq!(u, 5.0 + 1e31);
+    }
+
+    #[test]
+    fn robust_form_survives_a_small_far_sphere_in_f32() {
+        // Haines et al.'s case: a unit sphere 1e4 away. Aim at points across the disc and
+        // count hit/miss errors against the exact answer (hit iff the aim lies within r).
+        let s = Sphere::<f32>::new(
+            Vec3::new(0.0, 1.0e4, 0.0),
+            Vec3::new(1.0, 1.0, 1.0),
+            1.0,
+            Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
+        );
+        let rules = MinrayVariant::Card.root_rules::<f32>();
+        let (mut naive_wrong, mut robust_wrong) = (0, 0);
+        for i in 0..200 {
+            let z = -1.5 + 3.0 * (i as f32 + 0.5) / 200.0;
+            let dir = Vec3::new(0.0, 1.0e4, z).unit();
+            let truth = z.abs() < 1.0;
+            let hit = |h| s.minray_root(Vec3::ZERO, dir, &rules, h) < rules.initial_tmin;
+            naive_wrong += usize::from(hit(HitStrategy::Original) != truth);
+            robust_wrong += usize::from(hit(HitStrategy::Robust) != truth);
+        }
+        assert_eq!(robust_wrong, 0);
+        assert!(naive_wrong > 50, "naive form wrong on {naive_wrong} of 200");
+    }
+}

@@ -1,0 +1,86 @@
+//! minray's two constant sets: the 1987 business card's and the lecture listing's.
+
+use crate::Real;
+
+/// Which of minray's two constant sets the classic model uses.
+///
+/// | | `Card` (1987, `test1.ap`) | `Listing` (lecture notes) |
+/// |---|---|---|
+/// | initial `tmin` | `1e30` | `10000` |
+/// | root when the quadratic has none | `1e31` | `10000` |
+/// | near root taken when `b - u >` | `1e-7` | `1e-6` |
+/// | root accepted when `u` | `>= 1e-7` | `> 1e-5` |
+///
+/// **The listing's "sky".** In the listing the "no root" value equals the initial `tmin`.
+/// For a sphere the ray misses, `u = 10000`, and the far root is `b + 10000`. When the
+/// sphere is *behind* the ray, `b < 0`, so `b + 10000 < 10000 = tmin` and the sphere counts
+/// as hit about 10000 units away. The listing's two big lights sit behind the camera, so
+/// every pixel that misses the scene "hits" a light and shows its colour instead of the
+/// ambient grey: the background of the listing's picture is this quirk. The card's values
+/// (`1e31 > 1e30`) cannot produce it. A faithful port reproduces it; [`MinrayVariant::Card`]
+/// is the one to use for pictures that should have a background.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum MinrayVariant {
+    /// The 1987 business card's constants (Heckbert's `test1.ap` was made with them).
+    Card,
+    /// The lecture notes' listing, including its sky quirk.
+    #[default]
+    Listing,
+}
+
+impl MinrayVariant {
+    /// The variant's name as the command line spells it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Card => "card",
+            Self::Listing => "listing",
+        }
+    }
+
+    /// The constants in the renderer's number format.
+    pub fn root_rules<R: Real>(self) -> RootRules<R> {
+        match self {
+            Self::Card => RootRules {
+                initial_tmin: R::from_f64(1e30),
+                no_root: R::from_f64(1e31),
+                near_root_above: R::from_f64(1e-7),
+                accept_from: R::from_f64(1e-7),
+                accept_equal: true,
+            },
+            Self::Listing => RootRules {
+                initial_tmin: R::from_f64(10000.0),
+                no_root: R::from_f64(10000.0),
+                near_root_above: R::from_f64(0.000001),
+                accept_from: R::from_f64(0.00001),
+                accept_equal: false,
+            },
+        }
+    }
+}
+
+/// A constant set, converted to a number format: how `intersect` picks and accepts a root.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RootRules<R> {
+    /// `tmin` before any sphere is tested; a hit must be nearer.
+    pub initial_tmin: R,
+    /// The value `sqrt(disc)` is replaced by when `disc <= 0`.
+    pub no_root: R,
+    /// The near root `b - u` is used when it exceeds this, else the far root `b + u`.
+    pub near_root_above: R,
+    /// The least root that counts as a hit.
+    pub accept_from: R,
+    /// Whether a root equal to `accept_from` counts (`>=`, the card) or not (`>`, the listing).
+    pub accept_equal: bool,
+}
+
+impl<R: Real> RootRules<R> {
+    /// Whether root `u` is far enough along the ray to count.
+    #[inline]
+    pub fn accepts(&self, u: R) -> bool {
+        if self.accept_equal {
+            u >= self.accept_from
+        } else {
+            u > self.accept_from
+        }
+    }
+}
