@@ -1,0 +1,558 @@
+//! Format (b): cardray's TOML scene, format 1 (described in `docs/scene-format.md`).
+//!
+//! ```toml
+//! format = 1                  # optional; the only format so far
+//! ambient = [0.02, 0.02, 0.02]
+//!
+//! [render]                    # defaults a command line can override
+//! size = 512                  # or width = ..., height = ...
+//! depth = 3
+//! variant = "listing"         # or "card"
+//!
+//! [camera]
+//! aov = 25                    # degrees
+//!
+//! [[sphere]]
+//! centre = [0.0, 6.0, 0.5]
+//! colour = [1.0, 1.0, 1.0]
+//! radius = 0.9
+//! kd = 0.05
+//! ks = 0.2
+//! kt = 0.85
+//! ir = 1.7
+//! ```
+//!
+//! Every table refuses keys it does not know, so a typo is an error, not a silent default.
+
+use std::ops::Range;
+use std::path::Path;
+
+use cardray::{MinrayVariant, Sphere, Vec3};
+use serde::Deserialize;
+use serde::de::IgnoredAny;
+use toml::Spanned;
+
+use super::{Format, Lines, SceneFile, SceneFileError, SphereLines, line_of};
+
+/// The format number this version reads.
+const FORMAT: i64 = 1;
+/// `[render] size` when neither it nor `width`/`height` is given (the listing's `SIZE`).
+const DEFAULT_SIZE: u32 = 512;
+/// `[render] depth` when not given (the listing's `DEPTH`).
+const DEFAULT_DEPTH: u32 = 3;
+/// `[camera] aov` when not given (the listing's `AOV`).
+const DEFAULT_AOV: f64 = 25.0;
+
+/// Only the format number, read before anything else so that a newer file is refused for
+/// its format rather than for a key this version does not know.
+#[derive(Deserialize)]
+struct Probe {
+    format: Option<Spanned<toml::Value>>,
+}
+
+/// Only where each `[[sphere]]` is, to number the sphere an error is in.
+#[derive(Deserialize)]
+struct SphereSpans {
+    #[serde(default)]
+    sphere: Vec<Spanned<IgnoredAny>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Document {
+    /// Checked with [`Probe`].
+    #[serde(rename = "format")]
+    _format: Option<IgnoredAny>,
+    ambient: Option<Triple>,
+    render: Option<Render>,
+    camera: Option<Camera>,
+    #[serde(default)]
+    sphere: Vec<Spanned<SphereTable>>,
+}
+
+/// Three numbers (checked after reading), each with its place in the file.
+type Triple = Spanned<Vec<Spanned<f64>>>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Render {
+    size: Option<Spanned<u32>>,
+    width: Option<Spanned<u32>>,
+    height: Option<Spanned<u32>>,
+    depth: Option<Spanned<u32>>,
+    variant: Option<VariantName>,
+}
+
+#[derive(Clone, Copy, Deserialize)]
+#[serde(rename_all = "lowercase")]
+enum VariantName {
+    Card,
+    Listing,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Camera {
+    aov: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SphereTable {
+    #[serde(alias = "center")]
+    centre: Triple,
+    #[serde(alias = "color")]
+    colour: Triple,
+    radius: Spanned<f64>,
+    kd: Option<Spanned<f64>>,
+    ks: Option<Spanned<f64>>,
+    kt: Option<Spanned<f64>>,
+    kl: Option<Spanned<f64>>,
+    ir: Option<Spanned<f64>>,
+}
+
+/// Reads a cardray TOML scene (format 1; see `docs/scene-format.md`). `path` is used in
+/// messages only.
+///
+/// The scene and the file's depth, size and angle of view are checked before it is
+/// returned; every error the file causes names its line.
+pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> {
+    let line = |span: Range<usize>| line_of(text, span.start);
+    let fail = |line, message: String| SceneFileError::new(path, Some(line), message);
+
+    let probe: Probe = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
+    if let Some(format) = probe.format
+        && format.get_ref().as_integer() != Some(FORMAT)
+    {
+        return Err(fail(
+            line(format.span()),
+            format!(
+                "format {} is not supported: this cardray reads format {FORMAT}",
+                format.get_ref()
+            ),
+        ));
+    }
+    let doc: Document = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
+
+    let number = |n: &Spanned<f64>| (*n.get_ref(), Some(line(n.span())));
+    let three = |t: &Triple, place: &str, names: &str| match t.get_ref().as_slice() {
+        [x, y, z] => Ok([number(x), number(y), number(z)]),
+        other => {
+            let n = other.len();
+            let s = if n == 1 { "" } else { "s" };
+            Err(fail(
+                line(t.span()),
+                format!("{place}: {n} number{s} given; it takes 3 ({names})"),
+            ))
+        }
+    };
+    let mut lines = Lines::default();
+
+    let ambient = match &doc.ambient {
+        Some(a) => {
+            let [r, g, b] = three(a, "ambient", "red, green, blue")?;
+            lines.ambient = [r.1, g.1, b.1];
+            Vec3::new(r.0, g.0, b.0)
+        }
+        None => Vec3::new(0.0, 0.0, 0.0),
+    };
+
+    let render = doc.render.as_ref();
+    let key = |f: fn(&Render) -> Option<&Spanned<u32>>| render.and_then(f);
+    let size = key(|r| r.size.as_ref());
+    let width = key(|r| r.width.as_ref());
+    let height = key(|r| r.height.as_ref());
+    let (width, height) = match (size, width, height) {
+        (None, None, None) => (None, None),
+        (Some(size), None, None) => (Some(size), Some(size)),
+        (None, Some(width), Some(height)) => (Some(width), Some(height)),
+        (Some(_), Some(other), _) | (Some(_), None, Some(other)) => {
+            return Err(fail(
+                line(other.span()),
+                "render: give either size (a square picture) or width and height, not both"
+                    .to_owned(),
+            ));
+        }
+        (None, Some(one), None) | (None, None, Some(one)) => {
+            let (given, missing) = if width.is_some() {
+                ("width", "height")
+            } else {
+                ("height", "width")
+            };
+            return Err(fail(
+                line(one.span()),
+                format!(
+                    "render: {given} is given without {missing} (give both, or size for a \
+                     square picture)"
+                ),
+            ));
+        }
+    };
+    lines.width = width.map(|w| line(w.span()));
+    lines.height = height.map(|h| line(h.span()));
+    let depth = render.and_then(|r| r.depth.as_ref());
+    lines.depth = depth.map(|d| line(d.span()));
+    let aov = doc.camera.as_ref().and_then(|c| c.aov.as_ref());
+    lines.aov = aov.map(|a| line(a.span()));
+    let variant = render.and_then(|r| r.variant).map(|v| match v {
+        VariantName::Card => MinrayVariant::Card,
+        VariantName::Listing => MinrayVariant::Listing,
+    });
+
+    let mut spheres = Vec::with_capacity(doc.sphere.len());
+    for (i, table) in doc.sphere.iter().enumerate() {
+        let s = table.get_ref();
+        let optional =
+            |v: &Option<Spanned<f64>>, default| v.as_ref().map_or((default, None), number);
+        let centre = three(&s.centre, &format!("sphere {}, centre", i + 1), "x, y, z")?;
+        let colour = three(
+            &s.colour,
+            &format!("sphere {}, colour", i + 1),
+            "red, green, blue",
+        )?;
+        let numbers: [(f64, Option<u32>); 12] = [
+            centre[0],
+            centre[1],
+            centre[2],
+            colour[0],
+            colour[1],
+            colour[2],
+            number(&s.radius),
+            optional(&s.kd, 0.0),
+            optional(&s.ks, 0.0),
+            optional(&s.kt, 0.0),
+            optional(&s.kl, 0.0),
+            optional(&s.ir, 1.0),
+        ];
+        spheres.push(Sphere::from_minray(numbers.map(|n| n.0)));
+        lines.spheres.push(SphereLines {
+            start: Some(line(table.span())),
+            fields: numbers.map(|n| n.1),
+        });
+    }
+
+    SceneFile {
+        path: path.to_path_buf(),
+        spheres,
+        ambient,
+        aov_degrees: aov.map_or(DEFAULT_AOV, |a| *a.get_ref()),
+        depth: depth.map_or(DEFAULT_DEPTH, |d| *d.get_ref()),
+        width: width.map_or(DEFAULT_SIZE, |w| *w.get_ref()),
+        height: height.map_or(DEFAULT_SIZE, |h| *h.get_ref()),
+        variant,
+        lines,
+        format: Format::Toml,
+    }
+    .checked()
+}
+
+/// A toml error as a [`SceneFileError`]: its line, and its message prefixed with where in
+/// the scene it is (`sphere 2, centre: ...`, `render.depth: ...`), in plainer words.
+fn toml_error(path: &Path, text: &str, error: toml::de::Error) -> SceneFileError {
+    let span = error.span();
+    let line = span.as_ref().map(|s| line_of(text, s.start));
+    let mut message = plain_words(error.message().trim_end());
+    let keys = key_path(error);
+    if let Some(keys) = keys {
+        let mut parts = keys.splitn(2, '.');
+        let first = parts.next().unwrap_or_default();
+        let rest = parts.next();
+        let place = match (first, span) {
+            ("sphere", Some(span)) => {
+                let number = sphere_number(text, span.start);
+                match (number, rest) {
+                    (Some(n), Some(rest)) => format!("sphere {n}, {rest}"),
+                    (Some(n), None) => format!("sphere {n}"),
+                    (None, _) => keys.clone(),
+                }
+            }
+            _ => keys.clone(),
+        };
+        message = format!("{place}: {message}");
+    }
+    if message.contains("unknown field `ambient`") || message.contains("unknown field `format`") {
+        message.push_str(
+            " (top-level keys such as ambient and format must come before the first [table])",
+        );
+    }
+    SceneFileError::new(path, line, message)
+}
+
+/// The dotted key path toml records for an error (`render.depth`), if any. toml prints it
+/// as `in `...`` when the error has no input attached.
+fn key_path(mut error: toml::de::Error) -> Option<String> {
+    error.set_input(None);
+    let shown = error.to_string();
+    let last = shown.trim_end().lines().last()?;
+    let keys = last.strip_prefix("in `")?.strip_suffix('`')?;
+    (!keys.is_empty()).then(|| keys.to_owned())
+}
+
+/// Which `[[sphere]]` (1-based) byte `offset` is in.
+fn sphere_number(text: &str, offset: usize) -> Option<usize> {
+    let spans: SphereSpans = toml::from_str(text).ok()?;
+    let count = spans
+        .sphere
+        .iter()
+        .take_while(|s| s.span().start <= offset)
+        .count();
+    (count > 0).then_some(count)
+}
+
+/// serde's wording, with Rust type names replaced by what a scene's author writes.
+fn plain_words(message: &str) -> String {
+    message
+        .replace(
+            "expected u32",
+            "expected a whole number from 0 to 4294967295",
+        )
+        .replace("expected f64", "expected a number")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn error(text: &str) -> (Option<u32>, String) {
+        let e = parse_toml(Path::new("t.toml"), text).unwrap_err();
+        (e.line, e.message)
+    }
+
+    const SPHERE: &str = "[[sphere]]\ncentre = [0, 6, 0.5]\ncolour = [1, 1, 1]\nradius = 0.9\n";
+
+    #[test]
+    fn a_sphere_alone_gets_the_defaults() {
+        let s = parse_toml(Path::new("t.toml"), SPHERE).unwrap();
+        assert_eq!(
+            s.spheres,
+            [Sphere::from_minray([
+                0., 6., 0.5, 1., 1., 1., 0.9, 0., 0., 0., 0., 1.
+            ])]
+        );
+        assert_eq!(s.ambient, Vec3::new(0.0, 0.0, 0.0));
+        assert_eq!((s.width, s.height, s.depth), (512, 512, 3));
+        assert_eq!(s.aov_degrees.to_bits(), 25f64.to_bits());
+        assert_eq!(s.variant, None);
+    }
+
+    #[test]
+    fn an_empty_file_is_an_empty_scene() {
+        let s = parse_toml(Path::new("t.toml"), "").unwrap();
+        assert!(s.spheres.is_empty());
+    }
+
+    #[test]
+    fn every_key_is_read() {
+        let text = "format = 1\nambient = [0.1, 0.2, 0.3]\n[render]\nwidth = 40\nheight = 30\n\
+                    depth = 5\nvariant = \"card\"\n[camera]\naov = 40.5\n\
+                    [[sphere]]\ncenter = [1, 2, 3]\ncolor = [0.5, 0.6, 0.7]\nradius = 2\n\
+                    kd = 0.1\nks = 0.2\nkt = 0.3\nkl = 0.4\nir = 1.5\n";
+        let s = parse_toml(Path::new("t.toml"), text).unwrap();
+        assert_eq!(
+            s.spheres,
+            [Sphere::from_minray([
+                1., 2., 3., 0.5, 0.6, 0.7, 2., 0.1, 0.2, 0.3, 0.4, 1.5
+            ])]
+        );
+        assert_eq!(s.ambient, Vec3::new(0.1, 0.2, 0.3));
+        assert_eq!((s.width, s.height, s.depth), (40, 30, 5));
+        assert_eq!(s.aov_degrees.to_bits(), 40.5f64.to_bits());
+        assert_eq!(s.variant, Some(MinrayVariant::Card));
+        let s = parse_toml(Path::new("t.toml"), "[render]\nvariant = \"listing\"\n").unwrap();
+        assert_eq!(s.variant, Some(MinrayVariant::Listing));
+    }
+
+    #[test]
+    fn unknown_keys_are_errors_naming_line_and_key() {
+        let text = format!("{SPHERE}kq = 0.5\n");
+        assert_eq!(
+            error(&text),
+            (
+                Some(5),
+                "sphere 1: unknown field `kq`, expected one of `center`, `centre`, `color`, \
+                 `colour`, `radius`, `kd`, `ks`, `kt`, `kl`, `ir`"
+                    .to_owned()
+            )
+        );
+        let (line, message) = error("[render]\nsize = 4\nsamples = 8\n");
+        assert_eq!(line, Some(3));
+        assert!(
+            message.starts_with("render: unknown field `samples`"),
+            "{message}"
+        );
+        let (line, message) = error("format = 1\n\n[lights]\n");
+        assert_eq!(line, Some(3));
+        assert!(message.starts_with("unknown field `lights`"), "{message}");
+    }
+
+    #[test]
+    fn ambient_after_a_table_gets_a_hint() {
+        let (line, message) = error("[camera]\naov = 25\nambient = [0.1, 0.1, 0.1]\n");
+        assert_eq!(line, Some(3));
+        assert!(
+            message.contains("must come before the first [table]"),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn missing_radius_names_the_sphere_and_its_line() {
+        let text = format!("{SPHERE}\n[[sphere]]\ncentre = [1, 2, 3]\ncolour = [1, 1, 1]\n");
+        assert_eq!(
+            error(&text),
+            (Some(6), "sphere 2: missing field `radius`".to_owned())
+        );
+    }
+
+    #[test]
+    fn wrong_array_length_names_line_and_field() {
+        let text = "[[sphere]]\ncolour = [1, 1, 1]\nradius = 1\ncentre = [1, 2]\n";
+        assert_eq!(
+            error(text),
+            (
+                Some(4),
+                "sphere 1, centre: 2 numbers given; it takes 3 (x, y, z)".to_owned()
+            )
+        );
+        assert_eq!(
+            error("ambient = [0.1, 0.1, 0.1, 0.1]\n"),
+            (
+                Some(1),
+                "ambient: 4 numbers given; it takes 3 (red, green, blue)".to_owned()
+            )
+        );
+    }
+
+    #[test]
+    fn wrong_types_name_the_key() {
+        assert_eq!(
+            error("[render]\ndepth = -1\n"),
+            (
+                Some(2),
+                "render.depth: invalid value: integer `-1`, expected a whole number from 0 to \
+                 4294967295"
+                    .to_owned()
+            )
+        );
+        assert_eq!(
+            error("\n[camera]\naov = \"wide\"\n"),
+            (
+                Some(3),
+                "camera.aov: invalid type: string \"wide\", expected a number".to_owned()
+            )
+        );
+        assert_eq!(
+            error("[render]\nvariant = \"heckbert\"\n"),
+            (
+                Some(2),
+                "render.variant: unknown variant `heckbert`, expected `card` or `listing`"
+                    .to_owned()
+            )
+        );
+    }
+
+    #[test]
+    fn syntax_errors_have_a_line() {
+        let (line, message) = error("format = 1\n\nx = = 3\n");
+        assert_eq!(line, Some(3));
+        assert!(message.contains('='), "{message}");
+    }
+
+    #[test]
+    fn other_formats_are_refused_before_their_keys() {
+        assert_eq!(
+            error("# a newer file\nformat = 2\n[[light]]\n"),
+            (
+                Some(2),
+                "format 2 is not supported: this cardray reads format 1".to_owned()
+            )
+        );
+        assert_eq!(error("format = \"1\"\n").0, Some(1));
+    }
+
+    #[test]
+    fn both_spellings_of_a_key_are_an_error() {
+        let text = format!("{SPHERE}center = [1, 1, 1]\n");
+        let (line, message) = error(&text);
+        assert_eq!(line, Some(1));
+        assert!(message.contains("duplicate field `centre`"), "{message}");
+    }
+
+    #[test]
+    fn size_conflicts_are_errors_on_their_line() {
+        assert_eq!(
+            error("[render]\nsize = 8\nwidth = 8\n"),
+            (
+                Some(3),
+                "render: give either size (a square picture) or width and height, not both"
+                    .to_owned()
+            )
+        );
+        let (line, message) = error("[render]\n\nheight = 8\n");
+        assert_eq!(line, Some(3));
+        assert!(
+            message.starts_with("render: height is given without width"),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn validation_errors_point_at_the_number() {
+        let text =
+            format!("{SPHERE}\n[[sphere]]\ncentre = [1, 2, 3]\ncolour = [1, 1, 1]\nradius = -1\n");
+        assert_eq!(
+            error(&text),
+            (Some(9), "sphere 2, radius: -1 is negative".to_owned())
+        );
+        let text =
+            "[[sphere]]\ncentre = [\n  1,\n  nan,\n  3,\n]\ncolour = [1, 1, 1]\nradius = 1\n";
+        assert_eq!(
+            error(text),
+            (
+                Some(4),
+                "sphere 1, centre y: NaN is not a finite number".to_owned()
+            )
+        );
+        let text = format!("{SPHERE}kt = 0.5\nir = 0\n");
+        assert_eq!(
+            error(&text),
+            (
+                Some(6),
+                "sphere 1, ir: 0 must be positive for a transparent sphere (kt != 0)".to_owned()
+            )
+        );
+        assert_eq!(
+            error("ambient = [0.1, inf, 0.1]\n"),
+            (
+                Some(1),
+                "ambient, green: inf is not a finite number".to_owned()
+            )
+        );
+    }
+
+    #[test]
+    fn setting_errors_point_at_the_setting() {
+        assert_eq!(
+            error("[render]\nsize = 0\n"),
+            (
+                Some(2),
+                "picture size 0x0: both sides must be at least 1".to_owned()
+            )
+        );
+        assert_eq!(error("[render]\nwidth = 8\nheight = 70000\n").0, Some(3));
+        assert_eq!(
+            error("[render]\ndepth = 17\n"),
+            (
+                Some(2),
+                "depth 17: the recursion depth is limited to 16".to_owned()
+            )
+        );
+        assert_eq!(
+            error("[camera]\naov = 180\n"),
+            (
+                Some(2),
+                "angle of view 180: must be strictly between 0 and 180 degrees".to_owned()
+            )
+        );
+    }
+}
