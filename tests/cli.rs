@@ -1,0 +1,215 @@
+//! The `cardray` command as a user meets it: outputs, overrides and bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use cardray_host::output::read_ppm;
+
+fn cardray(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cardray"))
+        .args(args)
+        .output()
+        .expect("running cardray")
+}
+
+fn minray_h() -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/scenes/minray.h")
+        .display()
+        .to_string()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn path_str(p: &Path) -> &str {
+    p.to_str().expect("utf-8 temp path")
+}
+
+#[test]
+fn renders_ppm_png_and_ascii_with_overrides() {
+    let dir = tempfile::tempdir().unwrap();
+    let ppm = dir.path().join("m.ppm");
+    let out = cardray(&["render", &minray_h(), "-o", path_str(&ppm), "--size", "24"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let bytes = std::fs::read(&ppm).unwrap();
+    let (w, h, _) = read_ppm(&bytes).expect("a binary PPM");
+    assert_eq!((w, h), (24, 24));
+
+    let png = dir.path().join("m.png");
+    let out = cardray(&[
+        "render",
+        &minray_h(),
+        "-o",
+        path_str(&png),
+        "--width",
+        "20",
+        "--height",
+        "10",
+        "--real",
+        "f32",
+        "--minray-variant",
+        "card",
+        "--depth",
+        "2",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let img = image::open(&png).unwrap().to_rgb8();
+    assert_eq!(img.dimensions(), (20, 10));
+    // The card's background is ambient grey (5, 5, 5); the listing's would be a light's colour.
+    assert_eq!(img.get_pixel(0, 0).0, [5, 5, 5]);
+
+    let ascii = dir.path().join("a.ppm");
+    let out = cardray(&[
+        "render",
+        &minray_h(),
+        "-o",
+        path_str(&ascii),
+        "--size",
+        "3",
+        "--ascii",
+        "-q",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(out.stderr.is_empty());
+    let text = std::fs::read_to_string(&ascii).unwrap();
+    assert!(text.starts_with("P3\n3 3\n255\n"));
+    assert_eq!(text.lines().count(), 3 + 9);
+}
+
+#[test]
+fn f64_and_png_agree_with_ppm() {
+    let dir = tempfile::tempdir().unwrap();
+    let (ppm, png) = (dir.path().join("x.ppm"), dir.path().join("x.png"));
+    for p in [&ppm, &png] {
+        let out = cardray(&["render", &minray_h(), "-o", path_str(p), "--size", "16"]);
+        assert!(out.status.success(), "{}", stderr(&out));
+    }
+    let bytes = std::fs::read(&ppm).unwrap();
+    let (_, _, pixels) = read_ppm(&bytes).unwrap();
+    assert_eq!(
+        image::open(&png).unwrap().to_rgb8().as_raw().as_slice(),
+        pixels
+    );
+}
+
+/// Writes a scene file and returns its path.
+fn scene(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn bad_scene_names_file_and_line_and_leaves_the_old_picture_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = std::fs::read_to_string(minray_h()).unwrap();
+    // Make the second sphere's radius (line 14 of minray.h) negative.
+    let bad = good.replace(
+        "-1., 8., -.5,  1., .5, .2,   1.,",
+        "-1., 8., -.5,  1., .5, .2,   -1.,",
+    );
+    assert_ne!(bad, good);
+    let line = bad.lines().position(|l| l.contains("-1.,  .7")).unwrap() + 1;
+    let path = scene(dir.path(), "bad.h", &bad);
+    let picture = dir.path().join("out.ppm");
+    std::fs::write(&picture, b"previous picture").unwrap();
+
+    let out = cardray(&["render", path_str(&path), "-o", path_str(&picture)]);
+    assert_eq!(out.status.code(), Some(1));
+    let message = stderr(&out);
+    assert!(message.contains(&format!("bad.h:{line}:")), "{message}");
+    assert!(message.contains("radius"), "{message}");
+    assert_eq!(std::fs::read(&picture).unwrap(), b"previous picture");
+    // No temporary file is left behind either.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+}
+
+#[test]
+fn bad_toml_scene_is_reported_with_its_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scene(
+        dir.path(),
+        "s.toml",
+        "[camera]\naov = 25\n\n[[sphere]]\ncentre = [0.0, 6.0, 0.5]\ncolour = [1.0, 1.0, 1.0]\nradius = 0.9\nshine = 3\n",
+    );
+    let picture = dir.path().join("out.png");
+    let out = cardray(&["render", path_str(&path), "-o", path_str(&picture)]);
+    assert!(!out.status.success());
+    let message = stderr(&out);
+    assert!(message.contains("s.toml:8"), "{message}");
+    assert!(message.contains("shine"), "{message}");
+    assert!(!picture.exists());
+}
+
+#[test]
+fn bad_arguments_and_outputs_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let jpg = dir.path().join("x.jpg");
+    let out = cardray(&["render", &minray_h(), "-o", path_str(&jpg)]);
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains(".ppm or .png"), "{}", stderr(&out));
+
+    let missing_dir = dir.path().join("no/such/dir/x.ppm");
+    let out = cardray(&["render", &minray_h(), "-o", path_str(&missing_dir)]);
+    assert!(!out.status.success());
+    assert!(stderr(&out).contains("no/such/dir"), "{}", stderr(&out));
+
+    let scene_arg = minray_h();
+    for args in [
+        ["--size", "0"],
+        ["--depth", "99"],
+        ["--real", "f16"],
+        ["--minray-variant", "x"],
+    ] {
+        let ppm = dir.path().join("y.ppm");
+        let mut all = vec!["render", scene_arg.as_str(), "-o", path_str(&ppm)];
+        all.extend(args);
+        let out = cardray(&all);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(!ppm.exists());
+    }
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn sink_failure_mid_render_is_an_error_not_a_panic() {
+    // A writer that fails part-way through the first row, as a full disk would: the
+    // error must come back from the render, naming the row, with no panic.
+    let mut writer = cardray_host::output::PictureWriter::new(
+        FailAfter(16),
+        cardray_host::output::PictureFormat::Ppm { ascii: false },
+        8,
+        8,
+    )
+    .unwrap();
+    let scene_text = std::fs::read_to_string(minray_h()).unwrap();
+    let file =
+        cardray_host::scene_file::parse_minray_header(Path::new("minray.h"), &scene_text).unwrap();
+    let scene = file.scene();
+    let settings = cardray::RenderSettings::square::<f64>(8, 3, cardray::MinrayVariant::Listing);
+    let mut row = [cardray::Rgb8::default(); 8];
+    let err = cardray::render(&scene, &settings, &mut row, &mut writer).unwrap_err();
+    assert!(
+        matches!(err, cardray::RenderError::Sink { row: 0, .. }),
+        "{err}"
+    );
+}
+
+/// A writer that accepts `n` bytes and then fails.
+struct FailAfter(usize);
+
+impl std::io::Write for FailAfter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.0 == 0 {
+            return Err(std::io::Error::other("device full"));
+        }
+        let n = buf.len().min(self.0);
+        self.0 -= n;
+        Ok(n)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
