@@ -64,3 +64,8 @@ pub use sink::{FnSink, Rgb8, ScanlineSink};
 pub use sphere::{Material, Sphere};
 pub use variant::{MinrayVariant, RootRules};
 pub use vector::Vec3;
+
+/// The README's Rust examples, compiled and run as doc tests so they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+struct ReadmeDoctests;
