@@ -30,6 +30,7 @@
 
 use crate::hit_strategy::HitStrategy;
 use crate::variant::RootRules;
+use crate::whitted::offset_point;
 use crate::{Real, Scene, Sphere, Vec3};
 
 /// Traces rays through a minray scene with one constant set and hit strategy.
@@ -142,15 +143,6 @@ impl<'s, R: Real> ClassicTracer<'s, R> {
         };
         with_reflection.add_scaled(m.transmission, refracted)
     }
-}
-
-/// `point` moved off the surface to the side `normal` faces.
-fn offset_point<R: Real>(point: Vec3<R>, normal: Vec3<R>) -> Vec3<R> {
-    Vec3::new(
-        point.x.offset_from_surface(normal.x),
-        point.y.offset_from_surface(normal.y),
-        point.z.offset_from_surface(normal.z),
-    )
 }
 
 #[cfg(test)]

@@ -41,6 +41,52 @@ impl RenderSettings {
     }
 }
 
+/// Anything that renders a picture pixel by pixel: minray's [`Renderer`] and the lecture's
+/// [`crate::WorldRenderer`]. [`render_rows`] turns one into scanlines.
+pub trait PixelRenderer {
+    /// Picture width.
+    fn width(&self) -> u32;
+    /// Picture height.
+    fn height(&self) -> u32;
+    /// Pixel `(x, y)` and how many camera rays it took.
+    fn pixel_and_samples(&self, x: u32, y: u32) -> (Rgb8, u32);
+}
+
+/// What a render cost.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    /// Pixels rendered.
+    pub pixels: u64,
+    /// Camera rays traced (equal to `pixels` with one ray per pixel).
+    pub samples: u64,
+}
+
+/// Renders every row of `source` top to bottom into `sink`, using `row` (at least the
+/// picture width long) as the only pixel memory.
+pub fn render_rows<P: PixelRenderer + ?Sized, S: ScanlineSink + ?Sized>(
+    source: &P,
+    row: &mut [Rgb8],
+    sink: &mut S,
+) -> Result<RenderStats, RenderError<S::Error>> {
+    let width = source.width();
+    let len = row.len();
+    let row = row
+        .get_mut(..width as usize)
+        .ok_or(SceneError::RowBufferTooShort { width, len })?;
+    let mut stats = RenderStats::default();
+    for y in 0..source.height() {
+        for (x, pixel) in (0..width).zip(row.iter_mut()) {
+            let (p, n) = source.pixel_and_samples(x, y);
+            *pixel = p;
+            stats.samples += u64::from(n);
+        }
+        stats.pixels += u64::from(width);
+        sink.write_scanline(y, row)
+            .map_err(|error| RenderError::Sink { row: y, error })?;
+    }
+    Ok(stats)
+}
+
 /// A scene ready to render: settings checked, camera and constants computed once.
 ///
 /// ```
@@ -75,6 +121,29 @@ pub struct Renderer<'s, R> {
 impl<'s, R: Real> Renderer<'s, R> {
     /// Checks the scene and settings and prepares the camera.
     pub fn new(scene: &Scene<'s, R>, settings: &RenderSettings) -> Result<Self, SceneError> {
+        Self::checked(scene, settings, || {
+            MinrayCamera::new(settings.width, settings.height, scene.aov_degrees)
+        })
+    }
+
+    /// [`Renderer::new`] with the camera's focal length given rather than computed from the
+    /// scene's angle of view (see [`MinrayCamera::with_focal_length`]): what firmware uses
+    /// with the `FOCAL_LENGTH` that `cardray bake` writes, to leave the `f64` `tan` out.
+    pub fn with_focal_length(
+        scene: &Scene<'s, R>,
+        settings: &RenderSettings,
+        focal: R,
+    ) -> Result<Self, SceneError> {
+        Self::checked(scene, settings, || {
+            MinrayCamera::with_focal_length(settings.width, settings.height, focal)
+        })
+    }
+
+    fn checked(
+        scene: &Scene<'s, R>,
+        settings: &RenderSettings,
+        camera: impl FnOnce() -> Result<MinrayCamera<R>, SceneError>,
+    ) -> Result<Self, SceneError> {
         scene.validate()?;
         if settings.depth > MAX_DEPTH {
             return Err(SceneError::DepthTooLarge {
@@ -82,7 +151,7 @@ impl<'s, R: Real> Renderer<'s, R> {
                 max: MAX_DEPTH,
             });
         }
-        let camera = MinrayCamera::new(settings.width, settings.height, scene.aov_degrees)?;
+        let camera = camera()?;
         Ok(Self {
             tracer: ClassicTracer::new(scene, settings.variant.root_rules(), settings.hit_strategy),
             camera,
@@ -131,13 +200,7 @@ impl<'s, R: Real> Renderer<'s, R> {
         row: &mut [Rgb8],
         sink: &mut S,
     ) -> Result<(), RenderError<S::Error>> {
-        let row = self.row_slice(row)?;
-        for y in 0..self.height {
-            self.render_row(y, row)?;
-            sink.write_scanline(y, row)
-                .map_err(|error| RenderError::Sink { row: y, error })?;
-        }
-        Ok(())
+        render_rows(self, row, sink).map(|_| ())
     }
 
     fn row_slice<'r>(&self, row: &'r mut [Rgb8]) -> Result<&'r mut [Rgb8], SceneError> {
@@ -147,6 +210,20 @@ impl<'s, R: Real> Renderer<'s, R> {
                 width: self.width,
                 len,
             })
+    }
+}
+
+impl<R: Real> PixelRenderer for Renderer<'_, R> {
+    fn width(&self) -> u32 {
+        self.width
+    }
+
+    fn height(&self) -> u32 {
+        self.height
+    }
+
+    fn pixel_and_samples(&self, x: u32, y: u32) -> (Rgb8, u32) {
+        (self.pixel(x, y), 1)
     }
 }
 

@@ -13,7 +13,7 @@
 //! because it is generic over the scalar (glam's types are fixed to `f32`/`f64`) and because
 //! its operation order is part of the contract.
 
-use core::ops::{Mul, Sub};
+use core::ops::{Add, Mul, Neg, Sub};
 
 use crate::Real;
 
@@ -50,10 +50,11 @@ impl<R: Real> Vec3<R> {
         Self::new(R::from_f64(v.x), R::from_f64(v.y), R::from_f64(v.z))
     }
 
-    /// minray's `vdot`: `x*x' + y*y' + z*z'`, summed left to right.
+    /// minray's `vdot`: `x*x' + y*y' + z*z'`, summed left to right ([`Real::dot`]: the
+    /// fixed-point formats round the exact sum once).
     #[inline]
     pub fn dot(self, other: Self) -> R {
-        self.x * other.x + self.y * other.y + self.z * other.z
+        R::dot(self, other)
     }
 
     /// minray's `vcomb(a, v, self)`: `self + a * v`, per component.
@@ -64,11 +65,12 @@ impl<R: Real> Vec3<R> {
     }
 
     /// minray's `vunit`: the vector times the reciprocal of its length, computed as
-    /// `vcomb(1/sqrt(v.v), v, black)`.
+    /// `vcomb(1/sqrt(v.v), v, black)` ([`Real::unit_vector`]; fixed-point formats compute
+    /// it without overflowing `v.v`).
     #[inline]
     #[must_use]
     pub fn unit(self) -> Self {
-        Self::ZERO.add_scaled(R::ONE / self.dot(self).sqrt(), self)
+        R::unit_vector(self)
     }
 
     /// `-self`, computed as minray's `vcomb(-1, v, black)`.
@@ -85,6 +87,40 @@ impl<R: Real> Vec3<R> {
         Self::new(self.x * filter.x, self.y * filter.y, self.z * filter.z)
     }
 
+    /// The cross product `self x other`.
+    #[inline]
+    #[must_use]
+    pub fn cross(self, other: Self) -> Self {
+        Self::new(
+            self.y * other.z - self.z * other.y,
+            self.z * other.x - self.x * other.z,
+            self.x * other.y - self.y * other.x,
+        )
+    }
+
+    /// The Euclidean length.
+    #[inline]
+    pub fn length(self) -> R {
+        self.dot(self).sqrt()
+    }
+
+    /// The vector scaled to unit length, or `None` when its length is zero or not finite.
+    #[inline]
+    pub fn try_unit(self) -> Option<Self> {
+        let len2 = self.dot(self);
+        (len2 > R::ZERO && len2.is_finite()).then(|| self.unit())
+    }
+
+    /// The component with index `axis` (0 = x, 1 = y, anything else = z).
+    #[inline]
+    pub fn axis(self, axis: usize) -> R {
+        match axis {
+            0 => self.x,
+            1 => self.y,
+            _ => self.z,
+        }
+    }
+
     /// Whether every component is finite.
     pub fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
@@ -98,6 +134,24 @@ impl<R: Real> Sub for Vec3<R> {
     #[inline]
     fn sub(self, other: Self) -> Self {
         Self::new(self.x - other.x, self.y - other.y, self.z - other.z)
+    }
+}
+
+/// `a + b`, per component.
+impl<R: Real> Add for Vec3<R> {
+    type Output = Self;
+    #[inline]
+    fn add(self, other: Self) -> Self {
+        Self::new(self.x + other.x, self.y + other.y, self.z + other.z)
+    }
+}
+
+/// `-v`, per component.
+impl<R: Real> Neg for Vec3<R> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Self::new(-self.x, -self.y, -self.z)
     }
 }
 
@@ -148,6 +202,14 @@ mod tests {
         let u = Vec3::new(3.0_f64, 0.0, 4.0).unit();
         assert_eq!(u, Vec3::new(3.0 * 0.2, 0.0, 4.0 * 0.2));
         assert_eq!(a.filtered_by(b), Vec3::new(4.0, -10.0, 18.0));
+        assert_eq!(
+            Vec3::new(1.0, 0.0, 0.0).cross(Vec3::new(0.0, 1.0, 0.0)),
+            Vec3::new(0.0, 0.0, 1.0)
+        );
+        assert_eq!(Vec3::new(3.0_f64, 4.0, 0.0).length(), 5.0);
+        assert_eq!(Vec3::<f64>::ZERO.try_unit(), None);
+        assert_eq!(a + b, Vec3::new(5.0, -3.0, 9.0));
+        assert_eq!(-a, Vec3::new(-1.0, -2.0, -3.0));
     }
 
     #[test]

@@ -1,0 +1,203 @@
+//! The lecture's primitives, one file each, in their own (local) coordinates.
+//!
+//! Every shape answers the same question: the nearest hit of a ray with `t` strictly
+//! between `t_min` and `t_max`. Rays may have non-unit directions (a ray carried into an
+//! object's local space by its inverse transform keeps its `t`), so every test works with
+//! the full quadratic `a t^2 + 2 b' t + c` or the plane equation, never assuming `|D| = 1`.
+//!
+//! Normals are unit length and point *outward* (out of the solid, or along the given normal
+//! for planes and polygons); the shading code turns them to face the ray.
+//!
+//! | shape | local definition | normal (the lecture's table) |
+//! |---|---|---|
+//! | [`Sphere`] | `|X - c| = r` | `(X - c) / r` (`N = X` for the unit sphere) |
+//! | [`Plane`] | `N.(X - p) = 0` | `N` |
+//! | [`Cylinder`] | `x^2 + y^2 = r^2`, optionally `z_min <= z <= z_max` with disc caps | `(x, y, 0) / r` |
+//! | [`Cone`] | `x^2 + y^2 = z^2`, optionally `z_min <= z <= z_max` with disc caps | `X x (X x (0, 0, z))`, i.e. `(x, y, -z)` normalised |
+//! | [`AaBox`] | `min <= X <= max` (slabs) | the face's axis |
+//! | [`Triangle`] | barycentric `A + u (B - A) + v (C - A)`, `u, v >= 0`, `u + v <= 1` | `(B - A) x (C - A)`, or the vertex normals interpolated |
+//! | [`Polygon`] | planar vertices, inside by [`FillRule`] | `(v_n - v_1) x (v_2 - v_1)` as the lecture writes it, oriented by the winding |
+
+//! Sphere and plane are always compiled in; each other primitive has a cargo feature
+//! (`shape-cylinder`, `shape-cone`, `shape-box`, `shape-triangle`, `shape-polygon`, all on
+//! by default), so firmware for one scene carries only the primitives that scene uses
+//! (`cardray analyze SCENE` prints the features; `docs/charts.md` measures the flash saved).
+
+#[cfg(feature = "shape-box")]
+mod aabox;
+#[cfg(feature = "shape-cone")]
+mod cone;
+// The cone shares the cylinder's check of the caps.
+#[cfg(any(feature = "shape-cylinder", feature = "shape-cone"))]
+#[cfg_attr(not(feature = "shape-cylinder"), allow(dead_code, unreachable_pub))]
+mod cylinder;
+mod plane;
+#[cfg(feature = "shape-polygon")]
+mod polygon;
+// Parts of it serve only the cylinder and the cone.
+#[cfg_attr(
+    not(all(feature = "shape-cylinder", feature = "shape-cone")),
+    allow(dead_code)
+)]
+mod quadratic;
+mod sphere;
+#[cfg(feature = "shape-triangle")]
+mod triangle;
+
+#[cfg(feature = "shape-box")]
+pub use aabox::AaBox;
+#[cfg(feature = "shape-cone")]
+pub use cone::Cone;
+#[cfg(feature = "shape-cylinder")]
+pub use cylinder::Cylinder;
+pub use plane::Plane;
+#[cfg(feature = "shape-polygon")]
+pub use polygon::{FillRule, Polygon};
+pub use quadratic::solve_quadratic;
+pub use sphere::Sphere;
+#[cfg(feature = "shape-triangle")]
+pub use triangle::Triangle;
+
+use crate::{Ray, Real, Vec3};
+
+/// Where a ray meets a surface.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceHit<R> {
+    /// The ray parameter: the hit point is `ray.at(t)`.
+    pub t: R,
+    /// The unit normal used for shading: outward, and interpolated where the shape has
+    /// vertex normals (triangles).
+    pub normal: Vec3<R>,
+    /// The unit geometric normal: outward, the true surface's. Secondary rays are moved
+    /// off the surface along this one.
+    pub geometric_normal: Vec3<R>,
+}
+
+impl<R: Real> SurfaceHit<R> {
+    /// A hit whose shading and geometric normals are the same.
+    pub fn new(t: R, normal: Vec3<R>) -> Self {
+        Self {
+            t,
+            normal,
+            geometric_normal: normal,
+        }
+    }
+}
+
+/// Whether a possibly open or capped quadric extends along z.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Extent<R> {
+    /// Infinite along z (the lecture's "infinite unit cylinder" and double cone).
+    Infinite,
+    /// Cut at `z_min` and `z_max` and closed there by flat discs.
+    Capped {
+        /// The lower cut.
+        z_min: R,
+        /// The upper cut.
+        z_max: R,
+    },
+}
+
+/// One of the lecture's primitives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape<'a, R> {
+    /// A sphere.
+    Sphere(Sphere<R>),
+    /// An infinite plane.
+    Plane(Plane<R>),
+    /// A cylinder about the z axis.
+    #[cfg(feature = "shape-cylinder")]
+    Cylinder(Cylinder<R>),
+    /// A double cone about the z axis.
+    #[cfg(feature = "shape-cone")]
+    Cone(Cone<R>),
+    /// An axis-aligned box.
+    #[cfg(feature = "shape-box")]
+    AaBox(AaBox<R>),
+    /// A triangle.
+    #[cfg(feature = "shape-triangle")]
+    Triangle(Triangle<R>),
+    /// A planar polygon, convex or not.
+    #[cfg(feature = "shape-polygon")]
+    Polygon(Polygon<'a, R>),
+    /// Keeps the lifetime when polygons are compiled out; never constructed.
+    #[cfg(not(feature = "shape-polygon"))]
+    #[doc(hidden)]
+    _Borrowed(core::marker::PhantomData<&'a ()>, core::convert::Infallible),
+}
+
+impl<R: Real> Shape<'_, R> {
+    /// The nearest hit with `t_min < t < t_max`, if any.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray<R>, t_min: R, t_max: R) -> Option<SurfaceHit<R>> {
+        match self {
+            Self::Sphere(s) => s.intersect(ray, t_min, t_max),
+            Self::Plane(s) => s.intersect(ray, t_min, t_max),
+            #[cfg(feature = "shape-cylinder")]
+            Self::Cylinder(s) => s.intersect(ray, t_min, t_max),
+            #[cfg(feature = "shape-cone")]
+            Self::Cone(s) => s.intersect(ray, t_min, t_max),
+            #[cfg(feature = "shape-box")]
+            Self::AaBox(s) => s.intersect(ray, t_min, t_max),
+            #[cfg(feature = "shape-triangle")]
+            Self::Triangle(s) => s.intersect(ray, t_min, t_max),
+            #[cfg(feature = "shape-polygon")]
+            Self::Polygon(s) => s.intersect(ray, t_min, t_max),
+            #[cfg(not(feature = "shape-polygon"))]
+            Self::_Borrowed(_, never) => match *never {},
+        }
+    }
+
+    /// Whether the ray hits the shape with `t_min < t < t_max` (the cheap path for shadow
+    /// rays: no normal is computed where a shape can avoid it).
+    #[inline]
+    pub fn hits(&self, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
+        match self {
+            #[cfg(feature = "shape-triangle")]
+            Self::Triangle(s) => s.hits(ray, t_min, t_max),
+            #[cfg(feature = "shape-polygon")]
+            Self::Polygon(s) => s.hits(ray, t_min, t_max),
+            _ => self.intersect(ray, t_min, t_max).is_some(),
+        }
+    }
+
+    /// Checks the shape's numbers; the reason names what is wrong.
+    pub fn validate(&self) -> Result<(), &'static str> {
+        match self {
+            Self::Sphere(s) => s.validate(),
+            Self::Plane(s) => s.validate(),
+            #[cfg(feature = "shape-cylinder")]
+            Self::Cylinder(s) => s.validate(),
+            #[cfg(feature = "shape-cone")]
+            Self::Cone(s) => s.validate(),
+            #[cfg(feature = "shape-box")]
+            Self::AaBox(s) => s.validate(),
+            #[cfg(feature = "shape-triangle")]
+            Self::Triangle(s) => s.validate(),
+            #[cfg(feature = "shape-polygon")]
+            Self::Polygon(s) => s.validate(),
+            #[cfg(not(feature = "shape-polygon"))]
+            Self::_Borrowed(_, never) => match *never {},
+        }
+    }
+
+    /// The shape's name as scene files spell it.
+    pub const fn kind(&self) -> &'static str {
+        match self {
+            Self::Sphere(_) => "sphere",
+            Self::Plane(_) => "plane",
+            #[cfg(feature = "shape-cylinder")]
+            Self::Cylinder(_) => "cylinder",
+            #[cfg(feature = "shape-cone")]
+            Self::Cone(_) => "cone",
+            #[cfg(feature = "shape-box")]
+            Self::AaBox(_) => "box",
+            #[cfg(feature = "shape-triangle")]
+            Self::Triangle(_) => "triangle",
+            #[cfg(feature = "shape-polygon")]
+            Self::Polygon(_) => "polygon",
+            #[cfg(not(feature = "shape-polygon"))]
+            Self::_Borrowed(_, never) => match *never {},
+        }
+    }
+}

@@ -1,0 +1,256 @@
+//! The lecture's shading model: Phong illumination with shadow rays, recursive reflection
+//! and refraction (Whitted, 1980).
+//!
+//! At the nearest hit `P`, with `N` the shading normal turned to face the ray `D`:
+//!
+//! ```text
+//! I = k_A * ambient * colour
+//!   + sum over lights, over visible light samples:
+//!         light colour * [k_D (N.L) colour + k_S max(0, R.E)^n],   R = L - 2 (L.N) N,  E = D
+//!   + reflection   * trace(D - 2 (D.N) N)
+//!   + transmission * trace(refracted D)      (Snell; total internal reflection reflects)
+//! ```
+//!
+//! `R = L - 2(L.N)N` is the lecture's formula: with `L` pointing from `P` to the light it
+//! is the mirror image of the light's direction, negated, so the highlight peaks where it
+//! lines up with the eye ray `E = D` itself.
+//!
+//! Secondary rays start a few ULPs off the surface along the geometric normal, on the side
+//! they leave from ([`Real::offset_from_surface`]); they then accept any `t > 0`.
+
+use crate::light::Light;
+use crate::look_at::concentric_disc;
+use crate::material::PhongMaterial;
+use crate::object::Object;
+use crate::sampling::PixelRng;
+use crate::shapes::SurfaceHit;
+use crate::world::World;
+use crate::{Ray, Real, Vec3};
+
+/// Traces rays through a [`World`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct WhittedTracer<'w, R> {
+    objects: &'w [Object<'w, R>],
+    materials: &'w [PhongMaterial<R>],
+    lights: &'w [Light<R>],
+    ambient: Vec3<R>,
+    background: Vec3<R>,
+    /// The largest `t` (infinity, or the format's largest value).
+    far: R,
+}
+
+impl<'w, R: Real> WhittedTracer<'w, R> {
+    pub(crate) fn new(world: &World<'w, R>) -> Self {
+        Self {
+            objects: world.objects,
+            materials: world.materials,
+            lights: world.lights,
+            ambient: world.ambient,
+            background: world.background,
+            far: R::from_f64(f64::INFINITY),
+        }
+    }
+
+    /// The nearest object on the ray with `0 < t < t_max`.
+    fn nearest(&self, ray: &Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {
+        let mut best: Option<(&'w Object<'w, R>, SurfaceHit<R>)> = None;
+        let mut t_max = self.far;
+        for object in self.objects {
+            if let Some(hit) = object.intersect(ray, R::ZERO, t_max) {
+                t_max = hit.t;
+                best = Some((object, hit));
+            }
+        }
+        best
+    }
+
+    /// Whether anything lies on the ray with `0 < t < t_max` (the cheap shadow test).
+    fn occluded(&self, ray: &Ray<R>, t_max: R) -> bool {
+        self.objects.iter().any(|o| o.hits(ray, R::ZERO, t_max))
+    }
+
+    /// The colour seen along `ray` with `depth` levels of rays left (0 gives black).
+    pub(crate) fn trace(&self, ray: &Ray<R>, depth: u32, rng: &mut PixelRng) -> Vec3<R> {
+        if depth == 0 {
+            return Vec3::ZERO;
+        }
+        let Some((object, hit)) = self.nearest(ray) else {
+            return self.background;
+        };
+        let Some(m) = self.materials.get(object.material) else {
+            return self.background; // unreachable: World::validate checks the index
+        };
+        let point = ray.at(hit.t);
+        let d = ray.dir;
+        let entering = hit.geometric_normal.dot(d) < R::ZERO;
+        let (n, ng) = if entering {
+            (hit.normal, hit.geometric_normal)
+        } else {
+            (-hit.normal, -hit.geometric_normal)
+        };
+        let above = offset_point(point, ng);
+
+        let mut colour = self.ambient.filtered_by(m.colour) * m.ambient;
+        if m.diffuse > R::ZERO || m.specular > R::ZERO {
+            for light in self.lights {
+                colour = colour + self.direct(light, above, n, d, m, rng);
+            }
+        }
+        if depth > 1 && m.reflection > R::ZERO {
+            let reflected = Ray::new(above, reflect(d, n));
+            colour = colour.add_scaled(m.reflection, self.trace(&reflected, depth - 1, rng));
+        }
+        if depth > 1 && m.transmission > R::ZERO {
+            let eta = if entering {
+                R::ONE / m.refractive_index
+            } else {
+                m.refractive_index
+            };
+            let cos_i = -d.dot(n);
+            let k = R::ONE - eta * eta * (R::ONE - cos_i * cos_i);
+            let bent = if k < R::ZERO {
+                // Total internal reflection: the light that cannot leave is reflected.
+                Ray::new(above, reflect(d, n))
+            } else {
+                let dir = (d * eta).add_scaled(eta * cos_i - k.sqrt(), n);
+                Ray::new(offset_point(point, -ng), dir.unit())
+            };
+            colour = colour.add_scaled(m.transmission, self.trace(&bent, depth - 1, rng));
+        }
+        colour
+    }
+
+    /// Light arriving from one light at `p` (already off the surface), Phong-weighted.
+    fn direct(
+        &self,
+        light: &Light<R>,
+        p: Vec3<R>,
+        n: Vec3<R>,
+        d: Vec3<R>,
+        m: &PhongMaterial<R>,
+        rng: &mut PixelRng,
+    ) -> Vec3<R> {
+        let phong = |l: Vec3<R>| -> Vec3<R> {
+            let n_dot_l = n.dot(l);
+            let r = l.add_scaled(-(n_dot_l + n_dot_l), n);
+            let r_dot_e = r.dot(d);
+            let highlight = if r_dot_e > R::ZERO && m.specular > R::ZERO {
+                m.specular * powi(r_dot_e, m.shininess)
+            } else {
+                R::ZERO
+            };
+            (m.colour * (m.diffuse * n_dot_l))
+                .add_scaled(highlight, Vec3::new(R::ONE, R::ONE, R::ONE))
+        };
+        // One visible sample toward `target` (a point) or along `l` to infinity.
+        let sample = |to: Vec3<R>, infinite: bool| -> Vec3<R> {
+            let (l, dist) = if infinite {
+                (to, self.far)
+            } else {
+                let v = to - p;
+                let dist = v.length();
+                (v * (R::ONE / dist), dist)
+            };
+            if !(n.dot(l) > R::ZERO) || self.occluded(&Ray::new(p, l), dist) {
+                return Vec3::ZERO;
+            }
+            phong(l)
+        };
+        let received = match *light {
+            Light::Point { position, .. } => sample(position, false),
+            Light::Directional { direction, .. } => sample((-direction).unit(), true),
+            Light::Sphere {
+                centre,
+                radius,
+                samples,
+                ..
+            } => {
+                // Jittered samples over the disc the sphere shows `p`.
+                let w = (centre - p).unit();
+                let helper = if w.x.abs() > R::from_f64(0.9) {
+                    Vec3::new(R::ZERO, R::ONE, R::ZERO)
+                } else {
+                    Vec3::new(R::ONE, R::ZERO, R::ZERO)
+                };
+                let u = w.cross(helper).unit();
+                let v = w.cross(u);
+                let mut sum = Vec3::ZERO;
+                stratified(samples, rng, |a, b| {
+                    let (dx, dy) = concentric_disc(a, b);
+                    let q = centre.add_scaled(radius * dx, u).add_scaled(radius * dy, v);
+                    sum = sum + sample(q, false);
+                });
+                sum * (R::ONE / R::from_i32((samples * samples) as i32))
+            }
+            Light::Rectangle {
+                corner,
+                edge_u,
+                edge_v,
+                samples,
+                ..
+            } => {
+                let mut sum = Vec3::ZERO;
+                stratified(samples, rng, |a, b| {
+                    let q = corner.add_scaled(a, edge_u).add_scaled(b, edge_v);
+                    sum = sum + sample(q, false);
+                });
+                sum * (R::ONE / R::from_i32((samples * samples) as i32))
+            }
+        };
+        received.filtered_by(light.colour())
+    }
+}
+
+/// Calls `f(a, b)` for `n x n` jittered points of the unit square.
+fn stratified<R: Real>(n: u32, rng: &mut PixelRng, mut f: impl FnMut(R, R)) {
+    let inv = R::ONE / R::from_i32(n as i32);
+    for j in 0..n {
+        for i in 0..n {
+            let a = (R::from_i32(i as i32) + rng.next()) * inv;
+            let b = (R::from_i32(j as i32) + rng.next()) * inv;
+            f(a, b);
+        }
+    }
+}
+
+/// `d` mirrored about the surface with normal `n`: `d - 2 (d.n) n`.
+#[inline]
+pub(crate) fn reflect<R: Real>(d: Vec3<R>, n: Vec3<R>) -> Vec3<R> {
+    let k = d.dot(n);
+    d.add_scaled(-(k + k), n)
+}
+
+/// `x^n` by repeated squaring (exact for small `n`, deterministic for all).
+pub(crate) fn powi<R: Real>(mut x: R, mut n: u32) -> R {
+    let mut result = R::ONE;
+    while n > 0 {
+        if n & 1 == 1 {
+            result = result * x;
+        }
+        x = x * x;
+        n >>= 1;
+    }
+    result
+}
+
+/// `point` moved off the surface to the side `normal` faces.
+pub(crate) fn offset_point<R: Real>(point: Vec3<R>, normal: Vec3<R>) -> Vec3<R> {
+    Vec3::new(
+        point.x.offset_from_surface(normal.x),
+        point.y.offset_from_surface(normal.y),
+        point.z.offset_from_surface(normal.z),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn powers_and_reflection() {
+        assert_eq!(powi(2.0_f64, 10), 1024.0);
+        assert_eq!(powi(0.5_f32, 0), 1.0);
+        let r = reflect(Vec3::new(1.0_f64, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+        assert_eq!(r, Vec3::new(1.0, 1.0, 0.0));
+    }
+}
