@@ -65,6 +65,58 @@ pub enum SceneError {
         /// The buffer's capacity.
         capacity: usize,
     },
+    /// The camera cannot make rays (see the message).
+    Camera(&'static str),
+    /// An object, material or light of a world is invalid.
+    Invalid {
+        /// `"object"`, `"material"` or `"light"`.
+        what: &'static str,
+        /// Its index in the world's array.
+        index: usize,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// An object names a material the world does not have.
+    NoSuchMaterial {
+        /// The object's index.
+        object: usize,
+        /// The material index it names.
+        material: usize,
+        /// How many materials there are.
+        count: usize,
+    },
+    /// Sampling asks for an impossible number of samples (see the message).
+    Sampling(&'static str),
+    /// The scene does not fit a bounded number format (fixed point): two of its points lie
+    /// further apart than the format can square, or a sphere is smaller than the format's
+    /// resolution renders (see [`crate::Real::MAX_DISTANCE`], [`crate::Real::MIN_RADIUS`]).
+    FormatRange {
+        /// The format's name.
+        format: &'static str,
+        /// Index of the sphere concerned.
+        sphere: usize,
+        /// The format's limit.
+        limit: f64,
+        /// The scene's value.
+        value: f64,
+        /// Whether the sphere is too small (`limit` is the least radius) rather than too
+        /// far away (`limit` is the longest distance).
+        too_small: bool,
+    },
+    /// An object of a world lies further from a ray origin than a bounded number format
+    /// (fixed point) can square, or is a sphere smaller than the format renders.
+    WorldRange {
+        /// The format's name.
+        format: &'static str,
+        /// Index of the object concerned.
+        object: usize,
+        /// The format's limit.
+        limit: f64,
+        /// The scene's value.
+        value: f64,
+        /// Whether the object is too small (`limit` is the least radius).
+        too_small: bool,
+    },
     /// The caller's row buffer is shorter than the picture is wide.
     RowBufferTooShort {
         /// Pixels a row needs.
@@ -114,6 +166,76 @@ impl fmt::Display for SceneError {
             Self::TooManySpheres { capacity } => {
                 write!(f, "too many spheres: this build holds at most {capacity}")
             }
+            Self::Camera(reason) => write!(f, "camera: {reason}"),
+            Self::Invalid {
+                what,
+                index,
+                reason,
+            } => write!(f, "{what} {}: {reason}", index + 1),
+            Self::NoSuchMaterial {
+                object,
+                material,
+                count,
+            } => write!(
+                f,
+                "object {}: material {} does not exist (there are {count})",
+                object + 1,
+                material + 1
+            ),
+            Self::Sampling(reason) => write!(f, "sampling: {reason}"),
+            Self::FormatRange {
+                format,
+                sphere,
+                limit,
+                value,
+                too_small: false,
+            } => {
+                write!(
+                    f,
+                    "sphere {}: distances up to {limit} fit {format} (their squares must fit); ",
+                    sphere + 1
+                )?;
+                if value.is_finite() {
+                    write!(f, "this scene spans {value:.1}")
+                } else {
+                    write!(f, "this scene's coordinates exceed the format")
+                }
+            }
+            Self::FormatRange {
+                format,
+                sphere,
+                limit,
+                value,
+                too_small: true,
+            } => write!(
+                f,
+                "sphere {}: radius {value} is below {limit}, the least {format} renders without \
+                 self-intersection",
+                sphere + 1
+            ),
+            Self::WorldRange {
+                format,
+                object,
+                limit,
+                value,
+                too_small: false,
+            } => write!(
+                f,
+                "object {}: distances up to {limit} fit {format} (their squares must fit); \
+                 this scene spans {value:.1}",
+                object + 1
+            ),
+            Self::WorldRange {
+                format,
+                object,
+                limit,
+                value,
+                too_small: true,
+            } => write!(
+                f,
+                "object {}: radius {value} is below {limit}, the least {format} renders",
+                object + 1
+            ),
             Self::RowBufferTooShort { width, len } => write!(
                 f,
                 "row buffer of {len} pixels is shorter than the picture width {width}"

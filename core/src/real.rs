@@ -11,14 +11,21 @@
 //! - [`Real::sqrt`], the only transcendental function the per-ray code needs,
 //! - [`Real::quantise`], the picture's `%.0f` rule,
 //! - [`Real::offset_from_surface`], how far a new ray's origin moves off a surface, which is a
-//!   property of the number format's spacing, not of the scene.
+//!   property of the number format's spacing, not of the scene,
+//! - hooks with defaults that fixed-point formats override: [`Real::dot`] (one rounding
+//!   instead of three), [`Real::unit_vector`] (a fixed-point format cannot hold `v.v` of a
+//!   long vector), and [`Real::MAX_DISTANCE`] and
+//!   [`Real::MIN_RADIUS`], the range of scene sizes a bounded format renders
+//!   ([`crate::Scene::validate`] refuses scenes outside it).
 //!
-//! All of it is deterministic: `sqrt` comes from `libm` (correctly rounded on every target),
+//! All of it is deterministic: `sqrt` comes from `libm` (correctly rounded on every target;
+//! on Arm hard-float targets the FPU's `VSQRT.F32`, equally correctly rounded),
 //! nothing uses fused multiply-add, and the compiler does not contract `a * b + c`.
 
 use core::fmt::Debug;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
+use crate::Vec3;
 use crate::hit_strategy::HitStrategy;
 
 /// A number format the renderer can compute in.
@@ -51,6 +58,16 @@ pub trait Real:
     /// The hit strategy a scene gets unless it asks for another: `f64` keeps the original
     /// program's arithmetic (and so its bytes), narrower formats need the robust one.
     const DEFAULT_HIT_STRATEGY: HitStrategy;
+    /// The longest distance whose square this format holds. The renderer squares the
+    /// distance from every ray origin (the eye, a point of a sphere) to every sphere centre,
+    /// so [`crate::Scene::validate`] refuses a scene whose spheres lie further apart.
+    /// Unbounded (`f64::INFINITY`) for the floating-point formats.
+    const MAX_DISTANCE: f64 = f64::INFINITY;
+    /// The smallest radius of a sphere that starts secondary rays (`kd`, `ks` or `kt` not
+    /// zero) this format renders without self-intersection: below it the rounding of
+    /// `|U|^2 - r^2` exceeds what the surface offset moves. [`crate::Scene::validate`]
+    /// refuses smaller ones. Zero for the floating-point formats (whose spacing scales).
+    const MIN_RADIUS: f64 = 0.0;
 
     /// The nearest value of this format to `value` (saturating where the format is bounded).
     fn from_f64(value: f64) -> Self;
@@ -62,6 +79,19 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// Whether the value is neither infinite nor NaN.
     fn is_finite(self) -> bool;
+    /// The spacing of the format at this magnitude: the distance from `|self|` to the next
+    /// larger value (one unit in the last place; one LSB for fixed point). Error bounds are
+    /// written in it.
+    fn ulp(self) -> Self;
+    /// The absolute value.
+    #[inline]
+    fn abs(self) -> Self {
+        if self < Self::ZERO { -self } else { self }
+    }
+    /// Sine and cosine (radians); used only by sampling (lens and light discs).
+    fn sin_cos(self) -> (Self, Self);
+    /// A uniform number in `[0, 1)` from 32 random bits (exact: no rounding up to 1).
+    fn from_random_bits(bits: u32) -> Self;
     /// A channel of the picture: `255 * self` rounded half to even, clamped to `0..=255`.
     ///
     /// This is what the original's `printf("%.0f", 255 * v)` prints, with the clamp its
@@ -74,6 +104,24 @@ pub trait Real:
     /// so it is right at every scale (Wächter and Binder, "A Fast and Robust Method for
     /// Avoiding Self-Intersection", Ray Tracing Gems ch. 6, 2019).
     fn offset_from_surface(self, normal: Self) -> Self;
+    /// minray's `vdot`: `a.x*b.x + a.y*b.y + a.z*b.z`.
+    ///
+    /// The default is that expression, summed left to right (so `f64` keeps its bytes). A
+    /// fixed-point format overrides it with the exact sum of the exact products, rounded
+    /// once: cheaper than three rounded products and more accurate.
+    #[inline]
+    fn dot(a: Vec3<Self>, b: Vec3<Self>) -> Self {
+        a.x * b.x + a.y * b.y + a.z * b.z
+    }
+    /// minray's `vunit`: `v` scaled to unit length.
+    ///
+    /// The default is the listing's `vcomb(1/sqrt(v.v), v, black)`, operation for operation
+    /// (so `f64` keeps its bytes). A bounded format overrides it where `v.v` would overflow
+    /// (a camera ray `(x, focal, y)` in pixels has `v.v` near `10^5` already).
+    #[inline]
+    fn unit_vector(v: Vec3<Self>) -> Vec3<Self> {
+        Vec3::ZERO.add_scaled(Self::ONE / v.dot(v).sqrt(), v)
+    }
 }
 
 /// Wächter and Binder's constants: below `ORIGIN` in magnitude, coordinates are moved by
@@ -105,6 +153,19 @@ impl Real for f64 {
     #[inline]
     fn is_finite(self) -> bool {
         self.is_finite()
+    }
+    #[inline]
+    fn ulp(self) -> Self {
+        let a = libm::fabs(self);
+        f64::from_bits(a.to_bits() + 1) - a
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        libm::sincos(self)
+    }
+    #[inline]
+    fn from_random_bits(bits: u32) -> Self {
+        f64::from(bits) * (1.0 / 4_294_967_296.0)
     }
     #[inline]
     fn quantise(self) -> u8 {
@@ -161,11 +222,30 @@ impl Real for f32 {
     }
     #[inline]
     fn sqrt(self) -> Self {
+        // Arm hard-float targets have the FPU's VSQRT.F32; it and libm are both correctly
+        // rounded, so the choice changes speed, not bits (see `hw_sqrt`).
+        #[cfg(all(target_arch = "arm", target_abi = "eabihf", not(feature = "libm-sqrt")))]
+        return crate::hw_sqrt::sqrtf(self);
+        #[cfg(not(all(target_arch = "arm", target_abi = "eabihf", not(feature = "libm-sqrt"))))]
         libm::sqrtf(self)
     }
     #[inline]
     fn is_finite(self) -> bool {
         self.is_finite()
+    }
+    #[inline]
+    fn ulp(self) -> Self {
+        let a = libm::fabsf(self);
+        f32::from_bits(a.to_bits() + 1) - a
+    }
+    #[inline]
+    fn sin_cos(self) -> (Self, Self) {
+        libm::sincosf(self)
+    }
+    #[inline]
+    fn from_random_bits(bits: u32) -> Self {
+        // The top 24 bits: exactly representable, so the result stays below 1.
+        (bits >> 8) as f32 * (1.0 / 16_777_216.0)
     }
     #[inline]
     fn quantise(self) -> u8 {
@@ -235,5 +315,11 @@ mod tests {
         assert_eq!(f64::from_i32(i32::MIN), -2_147_483_648.0);
         assert_eq!(f32::from_f64(1e40), f32::INFINITY);
         assert_eq!(0.1_f32.to_f64(), f64::from(0.1_f32));
+        assert_eq!(1.0_f64.ulp(), f64::EPSILON);
+        assert_eq!((-1.0_f32).ulp(), f32::EPSILON);
+        assert!(f32::from_random_bits(u32::MAX) < 1.0);
+        assert!(f64::from_random_bits(u32::MAX) < 1.0);
+        assert_eq!(f32::from_random_bits(0), 0.0);
+        assert_eq!(f64::from_random_bits(1 << 31), 0.5);
     }
 }

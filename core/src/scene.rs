@@ -42,7 +42,11 @@ impl<R: Real> Scene<'_, R> {
     /// Checks every number the renderer will use: finite values, non-negative radii and a
     /// positive index of refraction for transparent spheres. The angle of view is checked
     /// with the picture size when a [`crate::Renderer`] is made.
+    ///
+    /// In a bounded format (fixed point) it first checks that the scene fits the format, as
+    /// [`Scene::check_range`] does.
     pub fn validate(&self) -> Result<(), SceneError> {
+        check_format_range::<R, R>(self.spheres)?;
         if !self.ambient.is_finite() {
             return Err(SceneError::NonFiniteAmbient);
         }
@@ -53,22 +57,98 @@ impl<R: Real> Scene<'_, R> {
     }
 }
 
+impl<R: Real> Scene<'_, R> {
+    /// Whether this scene renders in the number format `T`: [`Scene::validate`], then `T`'s
+    /// range. Call it on the `f64` scene before converting it, so an error names the true
+    /// figures rather than saturated ones:
+    ///
+    /// ```
+    /// use cardray::{Q16_16, Scene, SceneError, Sphere, Vec3};
+    /// let far = [
+    ///     Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
+    ///     Sphere::from_minray([300., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
+    /// ];
+    /// let scene = Scene::new(&far, Vec3::new(0.02, 0.02, 0.02), 25.0);
+    /// assert_eq!(scene.check_range::<f32>(), Ok(()));
+    /// let error = scene.check_range::<Q16_16>().unwrap_err();
+    /// assert!(matches!(error, SceneError::FormatRange { sphere: 1, too_small: false, .. }));
+    /// assert!(error.to_string().contains("distances up to 181 fit Q16.16"));
+    /// ```
+    ///
+    /// The products the renderer forms are squared distances from a ray's origin (the eye at
+    /// the origin, or a point of a sphere that starts secondary rays) to a sphere's centre,
+    /// so each of these, plus every radius, must be at most [`Real::MAX_DISTANCE`]; and a
+    /// sphere that starts secondary rays needs a radius of at least [`Real::MIN_RADIUS`].
+    /// (The listing's "sky" puts hit points 10000 away; they are the constant set's, not
+    /// the scene's, and are not counted: see [`crate::Q16_16`].)
+    pub fn check_range<T: Real>(&self) -> Result<(), SceneError> {
+        self.validate()?;
+        check_format_range::<T, R>(self.spheres)
+    }
+}
+
+/// Whether a sphere starts secondary rays (shadow, reflected or refracted) from its surface.
+fn starts_rays<R: Real>(s: &Sphere<R>) -> bool {
+    let m = &s.material;
+    m.diffuse != R::ZERO || m.specular != R::ZERO || m.transmission != R::ZERO
+}
+
+/// The range check of format `T` on spheres held in format `R`.
+fn check_format_range<T: Real, R: Real>(spheres: &[Sphere<R>]) -> Result<(), SceneError> {
+    if !T::MAX_DISTANCE.is_finite() && !(T::MIN_RADIUS > 0.0) {
+        return Ok(()); // an unbounded format (f64, f32)
+    }
+    let centre = |s: &Sphere<R>| {
+        Vec3::new(
+            s.centre.x.to_f64(),
+            s.centre.y.to_f64(),
+            s.centre.z.to_f64(),
+        )
+    };
+    let distance = |a: Vec3<f64>, b: Vec3<f64>| {
+        let d = a - b;
+        libm::sqrt(d.dot(d))
+    };
+    for (index, s) in spheres.iter().enumerate() {
+        let radius = s.radius.to_f64();
+        if starts_rays(s) && !(radius >= T::MIN_RADIUS) {
+            return Err(SceneError::FormatRange {
+                format: T::NAME,
+                sphere: index,
+                limit: T::MIN_RADIUS,
+                value: radius,
+                too_small: true,
+            });
+        }
+        // The eye (at the origin) and every point of a sphere that starts rays, to this
+        // sphere's centre; and the radius itself (r^2).
+        let c = centre(s);
+        let mut span = distance(c, Vec3::ZERO);
+        if radius > span {
+            span = radius;
+        }
+        for origin in spheres.iter().filter(|o| starts_rays(*o)) {
+            let d = distance(c, centre(origin)) + origin.radius.to_f64();
+            if d > span {
+                span = d;
+            }
+        }
+        if !(span <= T::MAX_DISTANCE) {
+            return Err(SceneError::FormatRange {
+                format: T::NAME,
+                sphere: index,
+                limit: T::MAX_DISTANCE,
+                value: span,
+                too_small: false,
+            });
+        }
+    }
+    Ok(())
+}
+
 fn validate_sphere<R: Real>(index: usize, s: &Sphere<R>) -> Result<(), SceneError> {
     let m = &s.material;
-    let numbers = [
-        s.centre.x,
-        s.centre.y,
-        s.centre.z,
-        s.colour.x,
-        s.colour.y,
-        s.colour.z,
-        s.radius,
-        m.diffuse,
-        m.specular,
-        m.transmission,
-        m.emission,
-        m.refractive_index,
-    ];
+    let numbers = s.to_minray();
     if let Some(field) = numbers.iter().position(|v| !v.is_finite()) {
         return Err(SceneError::NonFinite {
             sphere: index,

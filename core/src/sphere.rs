@@ -90,6 +90,28 @@ impl<R: Copy> Sphere<R> {
     }
 }
 
+impl<R: Copy> Sphere<R> {
+    /// The sphere's twelve numbers in minray's order (the inverse of
+    /// [`Sphere::from_minray`]; [`crate::SPHERE_FIELDS`] names them).
+    pub const fn to_minray(&self) -> [R; 12] {
+        let m = &self.material;
+        [
+            self.centre.x,
+            self.centre.y,
+            self.centre.z,
+            self.colour.x,
+            self.colour.y,
+            self.colour.z,
+            self.radius,
+            m.diffuse,
+            m.specular,
+            m.transmission,
+            m.emission,
+            m.refractive_index,
+        ]
+    }
+}
+
 impl<R: Real> Sphere<R> {
     /// Converts a sphere from `f64` with [`Real::from_f64`].
     pub fn from_f64(s: &Sphere<f64>) -> Self {
