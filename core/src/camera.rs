@@ -38,16 +38,7 @@ impl<R: Real> MinrayCamera<R> {
     /// The focal length is computed once in `f64` with a correctly rounded `tan` and then
     /// converted to `R`, so every number format sees the same camera up to its own rounding.
     pub fn new(width: u32, height: u32, aov_degrees: f64) -> Result<Self, SceneError> {
-        if width == 0 || height == 0 {
-            return Err(SceneError::EmptyPicture { width, height });
-        }
-        if width > MAX_SIDE || height > MAX_SIDE {
-            return Err(SceneError::PictureTooLarge {
-                width,
-                height,
-                max: MAX_SIDE,
-            });
-        }
+        check_size(width, height)?;
         if !(aov_degrees > 0.0 && aov_degrees < 180.0) {
             return Err(SceneError::AngleOfView(aov_degrees));
         }
@@ -56,10 +47,45 @@ impl<R: Real> MinrayCamera<R> {
         // Both sides fit in i32 (checked above).
         let half_width = (width / 2) as i32;
         let half_height = (height / 2) as i32;
+        let focal = R::from_f64(f64::from(half_width) / tan);
+        if !focal.is_finite() {
+            // A narrow angle on a wide picture, in a bounded format (fixed point).
+            return Err(SceneError::Camera(
+                "the focal length in pixels does not fit the number format",
+            ));
+        }
         Ok(Self {
             half_width,
             half_height,
-            focal: R::from_f64(f64::from(half_width) / tan),
+            focal,
+        })
+    }
+
+    /// The camera for a `width x height` picture whose focal length (the distance from the
+    /// eye to the picture plane, in pixels) is known beforehand: [`MinrayCamera::new`]'s value
+    /// for the same picture, computed elsewhere (`cardray bake` writes it as `FOCAL_LENGTH`).
+    /// Firmware that starts from it carries no `f64` arithmetic and no `tan`, several KB of
+    /// flash on parts without a double-precision FPU, and renders the same bytes.
+    ///
+    /// ```
+    /// use cardray::MinrayCamera;
+    /// let computed = MinrayCamera::<f32>::new(128, 96, 25.0)?;
+    /// let given = MinrayCamera::with_focal_length(128, 96, computed.focal_length())?;
+    /// assert_eq!(given, computed);
+    /// # Ok::<(), cardray::SceneError>(())
+    /// ```
+    pub fn with_focal_length(width: u32, height: u32, focal: R) -> Result<Self, SceneError> {
+        check_size(width, height)?;
+        if !(focal.is_finite() && focal > R::ZERO) {
+            return Err(SceneError::Camera(
+                "the focal length must be a positive, finite number of pixels",
+            ));
+        }
+        // Both sides fit in i32 (checked above).
+        Ok(Self {
+            half_width: (width / 2) as i32,
+            half_height: (height / 2) as i32,
+            focal,
         })
     }
 
@@ -68,17 +94,47 @@ impl<R: Real> MinrayCamera<R> {
         self.focal
     }
 
-    /// The unit direction of the ray through pixel `(x, y)`.
+    /// The unit direction of the ray through the point `(x + sx, y + sy)` of the picture,
+    /// `sx, sy` in `[0, 1)`. At the pixel centre (`sx = sy = 0.5`) this is exactly
+    /// [`MinrayCamera::ray_direction`]: the offsets `sx - 0.5` are then exactly zero.
     #[inline]
-    pub fn ray_direction(&self, x: u32, y: u32) -> Vec3<R> {
-        // x, y < MAX_SIDE, so the casts and differences are exact.
+    pub fn ray_direction_at(&self, x: u32, y: u32, sx: R, sy: R) -> Vec3<R> {
+        let half = R::from_f64(0.5);
         Vec3::new(
-            R::from_i32(x as i32 - self.half_width),
+            R::from_i32((x as i32).wrapping_sub(self.half_width)) + (sx - half),
             self.focal,
-            R::from_i32(self.half_height - y as i32),
+            R::from_i32(self.half_height.wrapping_sub(y as i32)) - (sy - half),
         )
         .unit()
     }
+
+    /// The unit direction of the ray through pixel `(x, y)`.
+    #[inline]
+    pub fn ray_direction(&self, x: u32, y: u32) -> Vec3<R> {
+        // x, y < MAX_SIDE, so the casts and differences are exact; the differences wrap
+        // rather than panic for coordinates outside any picture.
+        Vec3::new(
+            R::from_i32((x as i32).wrapping_sub(self.half_width)),
+            self.focal,
+            R::from_i32(self.half_height.wrapping_sub(y as i32)),
+        )
+        .unit()
+    }
+}
+
+/// Both sides at least 1 and at most [`MAX_SIDE`].
+fn check_size(width: u32, height: u32) -> Result<(), SceneError> {
+    if width == 0 || height == 0 {
+        return Err(SceneError::EmptyPicture { width, height });
+    }
+    if width > MAX_SIDE || height > MAX_SIDE {
+        return Err(SceneError::PictureTooLarge {
+            width,
+            height,
+            max: MAX_SIDE,
+        });
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -105,6 +161,38 @@ mod tests {
         assert_eq!(camera.ray_direction(4, 2), Vec3::new(2.0, f, -1.0).unit());
         let d = camera.ray_direction(0, 0);
         assert!((d.dot(d) - 1.0).abs() < 1e-15);
+        assert_eq!(
+            camera.ray_direction_at(3, 1, 0.5, 0.5),
+            camera.ray_direction(3, 1)
+        );
+        let corner = camera.ray_direction_at(0, 0, 0.0, 0.0);
+        assert_eq!(corner, Vec3::new(-2.5, f, 1.5).unit());
+    }
+
+    #[test]
+    fn a_given_focal_length_is_checked_and_kept() {
+        let computed = MinrayCamera::<f64>::new(512, 512, 25.0).unwrap();
+        let f = computed.focal_length();
+        assert_eq!(MinrayCamera::with_focal_length(512, 512, f), Ok(computed));
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                MinrayCamera::with_focal_length(512, 512, bad),
+                Err(SceneError::Camera(_))
+            ));
+        }
+        assert!(matches!(
+            MinrayCamera::with_focal_length(0, 512, f),
+            Err(SceneError::EmptyPicture { .. })
+        ));
+    }
+
+    #[test]
+    fn coordinates_outside_the_picture_do_not_panic() {
+        // Differences that overflow i32 wrap (overflow checks are on in test builds).
+        let camera = MinrayCamera::<f32>::new(8, 8, 25.0).unwrap();
+        for (x, y) in [(u32::MAX, u32::MAX), (1 << 31, 0), (0, 1 << 31)] {
+            let _ = camera.ray_direction(x, y);
+        }
     }
 
     #[test]

@@ -8,7 +8,9 @@
 //!
 //! - Scenes are plain data: [`Scene`] borrows an array of [`Sphere`]s, and every
 //!   constructor is a `const fn`, so a scene can be a `static` in flash.
-//! - The renderer is generic over the number format ([`Real`]: `f64`, `f32`).
+//! - The renderer is generic over the number format ([`Real`]: `f64`, `f32`, the fixed-point
+//!   [`Q16_16`] and [`Q32_32`], and with the `fast-math` feature `Fast<T>`, any of them with
+//!   approximate square roots).
 //! - Pictures leave one scanline at a time through a [`ScanlineSink`]; the row buffer is
 //!   the caller's, so a 512-pixel-wide picture needs 1.5 KB of pixel memory.
 //! - Recursion is bounded by [`MAX_DEPTH`]; nothing allocates, and bad scenes, settings and
@@ -39,31 +41,66 @@
 //! # Ok::<(), cardray::RenderError<core::convert::Infallible>>(())
 //! ```
 #![no_std]
-#![forbid(unsafe_code)]
+// `deny`, not `forbid`: the one exception is `hw_sqrt`, the FPU's square root (see there).
+#![deny(unsafe_code)]
 
 mod camera;
 mod classic;
+#[cfg(feature = "embedded-graphics")]
+mod draw_target;
 mod error;
 mod exact_tan;
+#[cfg(feature = "fast-math")]
+pub mod fast_math;
+pub mod fixed;
 mod hit_strategy;
+#[cfg(all(target_arch = "arm", target_abi = "eabihf", not(feature = "libm-sqrt")))]
+mod hw_sqrt;
+mod light;
+mod look_at;
+mod material;
+mod object;
+mod ray;
 mod real;
 mod render;
+mod sampling;
 mod scene;
+pub mod shapes;
 mod sink;
 mod sphere;
+mod transform;
 mod variant;
 pub mod vector;
+mod whitted;
+mod world;
+mod world_render;
 
 pub use camera::{MAX_SIDE, MinrayCamera};
+#[cfg(feature = "embedded-graphics")]
+pub use draw_target::{Dither, DrawTargetSink, FromRgb8};
 pub use error::{RenderError, SPHERE_FIELDS, SceneError};
+#[cfg(feature = "fast-math")]
+pub use fast_math::{Fast, FastMath};
+pub use fixed::{Q16_16, Q32_32};
 pub use hit_strategy::HitStrategy;
+pub use light::{Light, MAX_LIGHT_SAMPLES};
+pub use look_at::{Camera, LookAt};
+pub use material::PhongMaterial;
+pub use object::Object;
+pub use ray::Ray;
 pub use real::Real;
-pub use render::{MAX_DEPTH, RenderSettings, Renderer, render};
+pub use render::{
+    MAX_DEPTH, PixelRenderer, RenderSettings, RenderStats, Renderer, render, render_rows,
+};
+pub use sampling::{MAX_ADAPTIVE_DEPTH, MAX_SAMPLES_PER_AXIS, Sampling};
 pub use scene::{Scene, SphereBuffer};
 pub use sink::{FnSink, Rgb8, ScanlineSink};
 pub use sphere::{Material, Sphere};
+pub use transform::{Affine, Transform, TransformError};
 pub use variant::{MinrayVariant, RootRules};
 pub use vector::Vec3;
+pub use world::{World, WorldSettings};
+pub use world_render::WorldRenderer;
 
 /// The README's Rust examples, compiled and run as doc tests so they stay true.
 #[cfg(doctest)]

@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# Builds the firmware for TARGET with SCENE baked in, runs it on the target's QEMU board,
+# writes the picture to target/firmware/TARGET/SCENE.ppm (the repository's target/), prints
+# the figures as `key: value` lines and checks the picture against `cardray render`.
+#
+#   examples/firmware/qemu.sh TARGET SCENE [SIZE]
+#
+# TARGET  thumbv6m-none-eabi (microbit), thumbv7m-none-eabi (lm3s6965evb),
+#         thumbv7em-none-eabihf (mps2-an386) or riscv32imac-unknown-none-elf (virt)
+# SCENE   a name in examples/scenes (`minray` finds minray.h, else minray.toml) or a path
+# SIZE    picture side in pixels (default 128)
+#
+# Environment: REAL (f32, default, or f64), DEPTH (default: the scene's), VARIANT (card or
+# listing; default: the scene's, else listing), FEATURES (cargo features of the firmware:
+# panic-never, libm-sqrt), PROFILE (release, the default, for speed, or small, opt-level s),
+# TIMEOUT (seconds for the QEMU run, default 600), QUIET=1 (no build output), HOST_PROFILE
+# (cargo profile of the host `cardray` it compares with; default dev, which `cargo test`
+# has already built: floating-point results do not depend on the optimisation level).
+# Exit status: 0 when the picture equals the host's byte for byte, 1 when it differs or a
+# step fails, 2 for bad arguments.
+set -euo pipefail
+
+usage() {
+  sed -n '2,/^set -euo/p' "$0" | sed -e '/^set -euo/d' -e 's/^# \{0,1\}//' >&2
+  exit 2
+}
+[[ $# -ge 2 && $# -le 3 ]] || usage
+target=$1 scene=$2 size=${3:-128}
+real=${REAL:-f32} depth=${DEPTH:-} variant=${VARIANT:-} features=${FEATURES:-}
+timeout_s=${TIMEOUT:-600} profile=${PROFILE:-release}
+
+here=$(cd "$(dirname "$0")" && pwd)
+# The builds below run from two directories; a relative CARGO_TARGET_DIR means this one.
+[[ -n ${CARGO_TARGET_DIR:-} ]] && export CARGO_TARGET_DIR=$(realpath -m "$CARGO_TARGET_DIR")
+root=$(cd "$here/../.." && pwd)
+
+case $target in
+  thumbv6m-none-eabi | thumbv7m-none-eabi | thumbv7em-none-eabihf | riscv32imac-unknown-none-elf) ;;
+  *) echo "qemu.sh: unknown target $target" >&2; usage ;;
+esac
+case $real in f32 | f64) ;; *) echo "qemu.sh: REAL must be f32 or f64" >&2; exit 2 ;; esac
+[[ $size =~ ^[1-9][0-9]*$ ]] || { echo "qemu.sh: SIZE must be a positive number" >&2; exit 2; }
+
+# The scene file: a path, or a name in examples/scenes.
+if [[ -f $scene ]]; then
+  scene_path=$(cd "$(dirname "$scene")" && pwd)/$(basename "$scene")
+elif [[ -f $root/examples/scenes/$scene.h ]]; then
+  scene_path=$root/examples/scenes/$scene.h
+elif [[ -f $root/examples/scenes/$scene.toml ]]; then
+  scene_path=$root/examples/scenes/$scene.toml
+else
+  echo "qemu.sh: no scene $scene (looked for it as a path and in examples/scenes/)" >&2
+  exit 2
+fi
+name=$(basename "${scene_path%.*}")
+
+out_dir=$root/target/firmware/$target
+mkdir -p "$out_dir"
+# One run at a time: runs share the firmware's build directory (the scene is baked by the
+# build script from the environment) and the output files.
+exec 9>"$root/target/firmware/.qemu.sh.lock"
+flock 9
+ppm=$out_dir/$name.ppm
+log=$out_dir/$name.log
+host_ppm=$out_dir/$name.host.ppm
+
+quiet=()
+[[ -n ${QUIET:-} ]] && quiet=(--quiet)
+feature_args=()
+[[ -n $features ]] && feature_args=(--features "$features")
+
+export CARDRAY_SCENE=$scene_path CARDRAY_SIZE=$size CARDRAY_REAL=$real
+export CARDRAY_DEPTH=$depth CARDRAY_VARIANT=$variant
+
+# Build, then run through the runner of .cargo/config.toml (the one place the QEMU command
+# lines live); the build is done by then, so `cargo run` only starts QEMU.
+(cd "$here" && cargo build "${quiet[@]}" --profile "$profile" --target "$target" "${feature_args[@]}")
+elf=${CARGO_TARGET_DIR:-$here/target}/$target/$profile/cardray-firmware
+set +e
+(cd "$here" && timeout "$timeout_s" cargo run --quiet --profile "$profile" --target "$target" \
+  "${feature_args[@]}" >"$ppm" 2>"$log")
+status=$?
+set -e
+if [[ $status -ne 0 ]]; then
+  cat "$log" >&2
+  if [[ $status -eq 124 ]]; then
+    echo "qemu.sh: the QEMU run timed out after ${timeout_s}s" >&2
+  else
+    echo "qemu.sh: the firmware exited with status $status" >&2
+  fi
+  exit 1
+fi
+
+# The firmware's own figures, then the image's sizes. Flash holds the code, the constants
+# and the initial values of .data; RAM holds .data and .bss (the stack is measured apart).
+echo "size: $size"
+echo "profile: $profile"
+grep -E "^[a-z_]+: " "$log"
+size_tool=$(command -v llvm-size || command -v rust-size || true)
+if [[ -z $size_tool ]]; then
+  echo "qemu.sh: no llvm-size or rust-size for the image sizes" >&2
+  exit 1
+fi
+"$size_tool" -A "$elf" | awk '
+  $1 ~ /^\.(vector_table|text|init|trap|rodata|eh_frame)/ { flash += $2 }
+  $1 == ".data" { flash += $2; ram += $2 }
+  $1 ~ /^\.(bss|uninit|heap)$/ { ram += $2 }
+  END { printf "flash_bytes: %d\nram_bytes: %d\n", flash, ram }'
+echo "ppm: ${ppm#"$root"/}"
+
+# The same picture from the host.
+render_args=(render "$scene_path" -o "$host_ppm" --size "$size" --real "$real" --quiet)
+[[ -n $depth ]] && render_args+=(--depth "$depth")
+[[ -n $variant ]] && render_args+=(--minray-variant "$variant")
+host_profile=()
+[[ ${HOST_PROFILE:-dev} != dev ]] && host_profile=(--profile "$HOST_PROFILE")
+(cd "$root" && cargo run "${quiet[@]}" "${host_profile[@]}" -p cardray-host -- "${render_args[@]}")
+if cmp -s "$ppm" "$host_ppm"; then
+  echo "matches_host: yes"
+else
+  echo "matches_host: no"
+  cmp "$ppm" "$host_ppm" >&2 || true
+  exit 1
+fi

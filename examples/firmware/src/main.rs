@@ -1,0 +1,150 @@
+//! cardray as firmware: renders the baked scene under QEMU and streams a binary PPM through
+//! semihosting.
+//!
+//! - The scene is `static` data baked at build time (`build.rs`, `cardray_host::bake`) from
+//!   the scene file named by `CARDRAY_SCENE`.
+//! - The picture leaves row by row on the semihosting stdout (QEMU's standard output): the
+//!   P6 header, then each row as soon as it is finished. The only pixel memory is one row.
+//! - Figures go to the semihosting stderr as `key: value` lines: the cost in instructions
+//!   (QEMU runs with `-icount shift=0`, one instruction per virtual nanosecond, read back
+//!   from an in-guest timer: SysTick on Cortex-M, `minstret` on RISC-V) and the peak stack
+//!   (painted at start-up, scanned at the end).
+//! - QEMU exits with status 0 after the last row; any failure or panic exits with non-zero.
+//!
+//! With the `panic-never` feature (release builds only), the panic handler calls a function
+//! that does not exist, so the firmware links only if the optimiser removed every path to a
+//! panic: a reachable panic is a link error naming `cardray_firmware_has_a_reachable_panic`.
+#![no_std]
+#![no_main]
+
+mod board;
+mod console;
+mod stack;
+
+use cardray::{Real, Renderer, Rgb8, ScanlineSink};
+
+mod scene {
+    #![allow(missing_docs)]
+    include!(concat!(env!("OUT_DIR"), "/scene.rs"));
+}
+
+use scene::{BakedReal, FOCAL_LENGTH, HEIGHT, SCENE, SETTINGS, WIDTH};
+
+/// The exit status for a failure the firmware detected itself.
+const EXIT_FAILURE: i32 = 1;
+/// The exit status after a panic.
+#[cfg(not(feature = "panic-never"))]
+const EXIT_PANIC: i32 = 101;
+
+/// The whole program; `board` calls it from the runtime's entry point.
+fn run() -> ! {
+    // Everything below the current stack frame gets a known pattern; the end of `run`
+    // looks for the deepest word that lost it.
+    let painted = stack::paint();
+    let clock = board::Clock::start();
+
+    // The focal length was computed at build time: no f64 `tan` in the firmware.
+    let renderer = match Renderer::with_focal_length(&SCENE, &SETTINGS, FOCAL_LENGTH) {
+        Ok(renderer) => renderer,
+        Err(_) => fail(b"the baked scene or its settings were refused"),
+    };
+    let mut out = match console::Stdout::open() {
+        Some(out) => out,
+        None => fail(b"no semihosting stdout"),
+    };
+    let mut header = console::Line::new();
+    header.text(b"P6\n");
+    header.number(u64::from(WIDTH));
+    header.text(b" ");
+    header.number(u64::from(HEIGHT));
+    header.text(b"\n255\n");
+    if out.write(header.as_bytes()).is_err() {
+        fail(b"writing the PPM header failed");
+    }
+
+    let started = clock.instructions();
+    let mut row = [Rgb8::new(0, 0, 0); WIDTH as usize];
+    let mut sink = PpmRows { out };
+    if renderer.render(&mut row, &mut sink).is_err() {
+        fail(b"rendering or writing a row failed");
+    }
+    let instructions = clock.instructions().saturating_sub(started);
+    let stack_bytes = stack::peak(painted);
+
+    let pixels = u64::from(WIDTH) * u64::from(HEIGHT);
+    let mut report = console::Report::open();
+    report.text("target", env!("CARDRAY_TARGET").as_bytes());
+    report.text("board", env!("CARDRAY_BOARD").as_bytes());
+    report.text("scene", env!("CARDRAY_SCENE_NAME").as_bytes());
+    report.text("real", BakedReal::NAME.as_bytes());
+    report.number("width", u64::from(WIDTH));
+    report.number("height", u64::from(HEIGHT));
+    report.number("depth", u64::from(SETTINGS.depth));
+    report.text("variant", SETTINGS.variant.name().as_bytes());
+    report.text("hit_strategy", SETTINGS.hit_strategy.name().as_bytes());
+    report.text("sqrt", board::sqrt_name(size_of::<BakedReal>()).as_bytes());
+    report.number("pixels", pixels);
+    report.number("instructions", instructions);
+    report.tenths("instructions_per_pixel", instructions, pixels);
+    report.number("stack_bytes", stack_bytes as u64);
+    report.number("stack_region_bytes", painted.region_bytes() as u64);
+    board::exit(0)
+}
+
+/// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer).
+struct PpmRows {
+    out: console::Stdout,
+}
+
+impl ScanlineSink for PpmRows {
+    type Error = ();
+
+    fn write_scanline(&mut self, _y: u32, row: &[Rgb8]) -> Result<(), ()> {
+        const PIXELS: usize = 32;
+        let mut bytes = [0u8; 3 * PIXELS];
+        for pixels in row.chunks(PIXELS) {
+            let mut used = 0;
+            for (pixel, out) in pixels.iter().zip(bytes.chunks_exact_mut(3)) {
+                if let [r, g, b] = out {
+                    (*r, *g, *b) = (pixel.r, pixel.g, pixel.b);
+                    used += 3;
+                }
+            }
+            self.out.write(bytes.get(..used).ok_or(())?)?;
+        }
+        Ok(())
+    }
+}
+
+/// Reports `message` on stderr and exits QEMU with failure.
+fn fail(message: &[u8]) -> ! {
+    console::error(b"cardray-firmware: ", message);
+    board::exit(EXIT_FAILURE)
+}
+
+#[cfg(not(feature = "panic-never"))]
+#[panic_handler]
+fn panic(info: &core::panic::PanicInfo<'_>) -> ! {
+    let mut line = console::Line::new();
+    line.text(b"cardray-firmware: panicked");
+    if let Some(location) = info.location() {
+        line.text(b" at ");
+        line.text(location.file().as_bytes());
+        line.text(b":");
+        line.number(u64::from(location.line()));
+    }
+    line.text(b"\n");
+    console::raw_error(line.as_bytes());
+    board::exit(EXIT_PANIC)
+}
+
+#[cfg(feature = "panic-never")]
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo<'_>) -> ! {
+    unsafe extern "C" {
+        // Defined nowhere: if any panic survives optimisation, linking fails with this name.
+        fn cardray_firmware_has_a_reachable_panic() -> !;
+    }
+    // SAFETY: never runs; the program links only if this call was optimised away.
+    unsafe { cardray_firmware_has_a_reachable_panic() }
+}
