@@ -213,3 +213,174 @@ impl std::io::Write for FailAfter {
         Ok(())
     }
 }
+
+fn example(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/scenes")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+#[test]
+fn lecture_scenes_render_with_sampling_overrides_and_any_thread_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("c.png");
+    let out = cardray(&[
+        "render",
+        &example("cornell.toml"),
+        "-o",
+        path_str(&png),
+        "--width",
+        "12",
+        "--height",
+        "8",
+        "--samples",
+        "2",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(image::open(&png).unwrap().to_rgb8().dimensions(), (12, 8));
+    let summary = stderr(&out);
+    assert!(
+        summary.contains("12x8, f64, phong, jittered 2x2"),
+        "{summary}"
+    );
+    assert!(
+        summary.contains(": 384 camera rays, 4.00 per pixel"),
+        "{summary}"
+    );
+
+    // The same bytes on 1 and 3 threads; f32 and other samplings render too.
+    let mut pictures = Vec::new();
+    for threads in ["1", "3"] {
+        let ppm = dir.path().join(format!("t{threads}.ppm"));
+        let out = cardray(&[
+            "render",
+            &example("soft-shadows.toml"),
+            "-o",
+            path_str(&ppm),
+            "--size",
+            "10",
+            "--samples",
+            "1",
+            "--threads",
+            threads,
+            "-q",
+        ]);
+        assert!(out.status.success(), "{}", stderr(&out));
+        pictures.push(std::fs::read(&ppm).unwrap());
+    }
+    assert_eq!(pictures[0], pictures[1]);
+    for extra in [
+        &["--real", "f32", "--sampling", "centre"][..],
+        &[
+            "--sampling",
+            "adaptive",
+            "--threshold",
+            "0.1",
+            "--seed",
+            "7",
+        ],
+        &["--sampling", "regular", "--depth", "2"],
+    ] {
+        let ppm = dir.path().join("x.ppm");
+        let mut args = vec!["render", "", "-o", path_str(&ppm), "--size", "6"];
+        let scene = example("whitted.toml");
+        args[1] = &scene;
+        args.extend_from_slice(extra);
+        let out = cardray(&args);
+        assert!(out.status.success(), "{extra:?}: {}", stderr(&out));
+    }
+}
+
+#[test]
+fn lecture_scene_errors_name_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let head = "model = \"phong\"\n[[material]]\nname = \"white\"\n\n";
+    let cases = [
+        (
+            "shape.toml",
+            format!("{head}[[object]]\nshape = \"torus\"\nmaterial = \"white\"\n"),
+            "shape.toml:6: object 1, shape: unknown shape `torus`",
+        ),
+        (
+            "singular.toml",
+            format!(
+                "{head}[[object]]\nshape = \"cylinder\"\nmaterial = \"white\"\ntransform = [\n  \
+                 {{ scale = [5, 2, 5] }},\n  {{ scale = [1, 0, 1] }},\n]\n"
+            ),
+            "singular.toml:10: object 1 (cylinder), transform 2 (scale): the transform is \
+             singular",
+        ),
+        (
+            "material.toml",
+            format!("{head}[[object]]\nshape = \"sphere\"\nmaterial = \"chalk\"\n"),
+            "material.toml:7: object 1 (sphere), material: no material is named `chalk`",
+        ),
+    ];
+    for (name, text, expected) in cases {
+        let path = scene(dir.path(), name, &text);
+        let picture = dir.path().join("out.png");
+        let out = cardray(&["render", path_str(&path), "-o", path_str(&picture)]);
+        assert_eq!(out.status.code(), Some(1), "{name}");
+        let message = stderr(&out);
+        assert!(message.contains(expected), "{name}: {message}");
+        assert!(!picture.exists());
+    }
+}
+
+#[test]
+fn options_of_the_other_renderer_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let ppm = dir.path().join("x.ppm");
+    for option in [["--minray-variant", "card"], ["--hit-strategy", "robust"]] {
+        let scene = example("cornell.toml");
+        let mut args = vec!["render", scene.as_str(), "-o", path_str(&ppm)];
+        args.extend(option);
+        let out = cardray(&args);
+        assert_eq!(out.status.code(), Some(1));
+        let message = stderr(&out);
+        assert!(
+            message.contains(&format!("{} applies to minray scenes only", option[0])),
+            "{message}"
+        );
+        assert!(
+            message.contains("lecture (model = \"phong\") scene"),
+            "{message}"
+        );
+    }
+    for option in [
+        ["--samples", "4"],
+        ["--sampling", "jittered"],
+        ["--seed", "3"],
+    ] {
+        let scene = minray_h();
+        let mut args = vec!["render", scene.as_str(), "-o", path_str(&ppm)];
+        args.extend(option);
+        let out = cardray(&args);
+        assert_eq!(out.status.code(), Some(1));
+        assert!(
+            stderr(&out).contains("applies to lecture (model = \"phong\") scenes only"),
+            "{}",
+            stderr(&out)
+        );
+    }
+    // --samples with centre sampling says what to do.
+    let out = cardray(&[
+        "render",
+        &example("cornell.toml"),
+        "-o",
+        path_str(&ppm),
+        "--sampling",
+        "centre",
+        "--samples",
+        "3",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stderr(&out).contains("--samples applies to regular and jittered sampling"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!ppm.exists());
+}

@@ -1,4 +1,4 @@
-//! `cardray`: renders minray scenes from the command line.
+//! `cardray`: renders minray and lecture scenes from the command line.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -6,11 +6,14 @@ use std::time::Instant;
 
 use cardray::{
     HitStrategy, MAX_DEPTH, MAX_SIDE, MinrayVariant, Real, RenderError, RenderSettings, Renderer,
-    Rgb8, Scene, SceneError, Sphere,
+    Scene, SceneError, Sphere,
 };
 use cardray_host::output::{AtomicPicture, PictureFormat};
-use cardray_host::scene_file::{self, SceneFile};
+use cardray_host::parallel::{self, Threads};
+use cardray_host::scene_file::{self, AnyScene, SceneFile};
 use clap::{Args, Parser, Subcommand, ValueEnum};
+
+mod render_world;
 
 /// The business-card ray tracer, done properly.
 #[derive(Debug, Parser)]
@@ -24,6 +27,35 @@ struct Cli {
 enum Command {
     /// Render a scene file (a minray `ray.h` header or a TOML scene) to PPM or PNG.
     Render(RenderArgs),
+    /// Write a scene file as Rust source (static arrays) for firmware to `include!`.
+    Bake(BakeArgs),
+    /// Chart error against cost for every number format, maths and sampling (PNG and CSV).
+    Chart(cardray_host::chart::ChartArgs),
+    /// Report what a scene needs: number format, capacities, stack, primitives, features.
+    Analyze(cardray_host::analyze::AnalyzeArgs),
+}
+
+#[derive(Debug, Args)]
+struct BakeArgs {
+    /// The scene: a minray contest header (`.h`) or a TOML scene (`.toml`).
+    scene: PathBuf,
+    /// The Rust file to write.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Number format of the statics.
+    #[arg(long, value_enum, default_value_t = RealArg::F32)]
+    real: RealArg,
+    /// Square picture of N x N pixels (overrides the scene's SIZE).
+    #[arg(long, value_name = "N",
+          value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE)))]
+    size: Option<u32>,
+    /// Recursion depth (overrides the scene's DEPTH).
+    #[arg(long, value_name = "D",
+          value_parser = clap::value_parser!(u32).range(0..=i64::from(MAX_DEPTH)))]
+    depth: Option<u32>,
+    /// minray's constant set. Default: the scene's choice, else listing.
+    #[arg(long, value_enum)]
+    minray_variant: Option<VariantArg>,
 }
 
 #[derive(Debug, Args)]
@@ -48,6 +80,10 @@ struct RenderArgs {
     /// Number format to compute in.
     #[arg(long, value_enum, default_value_t = RealArg::F64)]
     real: RealArg,
+    /// Square roots and trigonometry: `exact` (libm, correctly rounded) or `fast`
+    /// (micromath's approximations with Newton steps), for any number format.
+    #[arg(long, value_enum, default_value_t = MathArg::Exact)]
+    math: MathArg,
     /// minray's constant set: `listing` (the lecture notes' program, with its "sky") or
     /// `card` (the 1987 business card). Default: the scene's choice, else listing.
     #[arg(long, value_enum)]
@@ -60,6 +96,23 @@ struct RenderArgs {
     /// `robust` in f32 (no shadow acne).
     #[arg(long, value_enum)]
     hit_strategy: Option<StrategyArg>,
+    /// Lecture scenes: where a pixel's camera rays go (overrides `[render] sampling`).
+    #[arg(long, value_enum)]
+    sampling: Option<SamplingArg>,
+    /// Lecture scenes: rays per axis for regular and jittered sampling (N x N a pixel).
+    #[arg(long, value_name = "N",
+          value_parser = clap::value_parser!(u32).range(1..=i64::from(cardray::MAX_SAMPLES_PER_AXIS)))]
+    samples: Option<u32>,
+    /// Lecture scenes: adaptive sampling's threshold (largest channel difference, 0 to 1,
+    /// between corners left undivided).
+    #[arg(long, value_name = "T")]
+    threshold: Option<f64>,
+    /// Lecture scenes: the random seed of jitter, lens and area-light samples.
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
+    /// Threads to render with (default: one per core); the picture does not depend on it.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
+    threads: Option<u32>,
     /// Write plain-text P3 instead of binary P6 (`.ppm` only).
     #[arg(long)]
     ascii: bool,
@@ -68,11 +121,47 @@ struct RenderArgs {
     quiet: bool,
 }
 
-#[derive(Clone, Copy, Debug, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum RealArg {
     F64,
     F32,
+    /// Fixed point, 32 integer and 32 fraction bits (`i64`).
+    #[value(name = "q32.32")]
+    Q32,
+    /// Fixed point, 16 integer and 16 fraction bits (`i32`): for FPU-less parts.
+    #[value(name = "q16.16")]
+    Q16,
 }
+
+/// Square roots and trigonometry: libm's correctly rounded ones, or micromath's
+/// approximations refined by Newton steps (`cardray::Fast`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum MathArg {
+    Exact,
+    Fast,
+}
+
+/// Calls `$run::<R>()` with `R` the number format and maths the command line names, and
+/// gives `(result, name)`.
+macro_rules! with_real {
+    ($real:expr, $math:expr, $run:ident ( $($arg:expr),* )) => {
+        match ($real, $math) {
+            (RealArg::F64, MathArg::Exact) => ($run::<f64>($($arg),*), "f64"),
+            (RealArg::F32, MathArg::Exact) => ($run::<f32>($($arg),*), "f32"),
+            (RealArg::Q32, MathArg::Exact) => ($run::<cardray::Q32_32>($($arg),*), "Q32.32"),
+            (RealArg::Q16, MathArg::Exact) => ($run::<cardray::Q16_16>($($arg),*), "Q16.16"),
+            (RealArg::F64, MathArg::Fast) => ($run::<cardray::Fast<f64>>($($arg),*), "f64, fast maths"),
+            (RealArg::F32, MathArg::Fast) => ($run::<cardray::Fast<f32>>($($arg),*), "f32, fast maths"),
+            (RealArg::Q32, MathArg::Fast) => {
+                ($run::<cardray::Fast<cardray::Q32_32>>($($arg),*), "Q32.32, fast maths")
+            }
+            (RealArg::Q16, MathArg::Fast) => {
+                ($run::<cardray::Fast<cardray::Q16_16>>($($arg),*), "Q16.16, fast maths")
+            }
+        }
+    };
+}
+pub(crate) use with_real;
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum VariantArg {
@@ -86,9 +175,23 @@ enum StrategyArg {
     Robust,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum SamplingArg {
+    /// One ray through the pixel centre.
+    Centre,
+    /// N x N rays on a regular grid.
+    Regular,
+    /// N x N rays, each at a random place in its cell.
+    Jittered,
+    /// Corners first, subdivided where they differ.
+    Adaptive,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
+        Command::Chart(args) => report(cardray_host::chart::run(&args)),
+        Command::Analyze(args) => report(cardray_host::analyze::run(&args)),
         Command::Render(args) => match render_command(&args) {
             Ok(()) => ExitCode::SUCCESS,
             Err(message) => {
@@ -96,11 +199,50 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
+        Command::Bake(args) => {
+            let real = match args.real {
+                RealArg::F64 => cardray_host::bake::BakeReal::F64,
+                RealArg::F32 => cardray_host::bake::BakeReal::F32,
+                RealArg::Q32 | RealArg::Q16 => {
+                    eprintln!(
+                        "cardray: bake writes f32 or f64 scenes (fixed point: convert in firmware with Sphere::from_f64)"
+                    );
+                    return ExitCode::from(2);
+                }
+            };
+            let variant = args.minray_variant.map(|v| match v {
+                VariantArg::Card => MinrayVariant::Card,
+                VariantArg::Listing => MinrayVariant::Listing,
+            });
+            let (scene, out) = (&args.scene, &args.output);
+            match cardray_host::bake::bake_file(scene, out, real, args.size, args.depth, variant) {
+                Ok(_) => ExitCode::SUCCESS,
+                Err(message) => {
+                    eprintln!("cardray: {message}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
+    }
+}
+
+/// Exit status 0, or the message on standard error and status 1.
+fn report(result: Result<(), String>) -> ExitCode {
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("cardray: {message}");
+            ExitCode::FAILURE
+        }
     }
 }
 
 fn render_command(args: &RenderArgs) -> Result<(), String> {
-    let file = scene_file::load(&args.scene).map_err(|e| e.to_string())?;
+    let file = match scene_file::load_any(&args.scene).map_err(|e| e.to_string())? {
+        AnyScene::Minray(file) => file,
+        AnyScene::World(world) => return render_world::render(args, &world),
+    };
+    render_world::refuse_lecture_options(args)?;
     let format = PictureFormat::from_path(&args.output, args.ascii).map_err(|e| e.to_string())?;
     let (width, height) = match (args.size, args.width, args.height) {
         (Some(n), _, _) => (n, n),
@@ -126,26 +268,31 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
         height,
         depth,
         variant,
+        threads: args
+            .threads
+            .map_or(Threads::AllCores, |n| Threads::Count(n as usize)),
     };
-    let strategy = match args.real {
-        RealArg::F64 => job.run::<f64>(strategy)?,
-        RealArg::F32 => job.run::<f32>(strategy)?,
-    };
+    let (strategy, real) = with_real!(args.real, args.math, run_minray(&job, strategy));
+    let strategy = strategy?;
     if !args.quiet {
         eprintln!(
             "cardray: {} -> {} ({width}x{height}, {}, {} constants, depth {depth}, {} hits) in {:.2} s",
             args.scene.display(),
             args.output.display(),
-            match args.real {
-                RealArg::F64 => f64::NAME,
-                RealArg::F32 => f32::NAME,
-            },
+            real,
             variant.name(),
             strategy.name(),
             started.elapsed().as_secs_f64()
         );
     }
     Ok(())
+}
+
+fn run_minray<R: Real + Sync>(
+    job: &Job<'_>,
+    strategy: Option<HitStrategy>,
+) -> Result<HitStrategy, String> {
+    job.run::<R>(strategy)
 }
 
 /// One render, independent of the number format.
@@ -157,10 +304,11 @@ struct Job<'a> {
     height: u32,
     depth: u32,
     variant: MinrayVariant,
+    threads: Threads,
 }
 
 impl Job<'_> {
-    fn run<R: Real>(&self, strategy: Option<HitStrategy>) -> Result<HitStrategy, String> {
+    fn run<R: Real + Sync>(&self, strategy: Option<HitStrategy>) -> Result<HitStrategy, String> {
         let spheres: Vec<Sphere<R>> = self.file.spheres.iter().map(Sphere::from_f64).collect();
         let scene = Scene::new(
             &spheres,
@@ -177,16 +325,13 @@ impl Job<'_> {
         let renderer = Renderer::new(&scene, &settings).map_err(|e| self.describe(&e))?;
         let mut picture = AtomicPicture::create(self.output, self.format, self.width, self.height)
             .map_err(|e| e.to_string())?;
-        let mut row = vec![Rgb8::default(); self.width as usize];
-        renderer
-            .render(&mut row, picture.sink())
-            .map_err(|e| match e {
-                RenderError::Scene(e) => self.describe(&e),
-                RenderError::Sink { row, error } => format!(
-                    "{}: writing failed at row {row}: {error}",
-                    self.output.display()
-                ),
-            })?;
+        parallel::render(&renderer, self.threads, picture.sink()).map_err(|e| match e {
+            RenderError::Scene(e) => self.describe(&e),
+            RenderError::Sink { row, error } => format!(
+                "{}: writing failed at row {row}: {error}",
+                self.output.display()
+            ),
+        })?;
         picture.commit().map_err(|e| e.to_string())?;
         Ok(settings.hit_strategy)
     }

@@ -3,6 +3,11 @@
 //! later (by [`cardray::Scene::validate`] or [`cardray::Renderer::new`]) can be reported as
 //! `scene.h:9: sphere 2, radius: -1 is negative`.
 //!
+//! A TOML scene with `model = "phong"` is a lecture scene instead, read into a [`WorldFile`]
+//! (objects of every primitive, materials, lights, a look-at camera, sampling) with the same
+//! kind of errors: `scene.toml:31: object 2 (box), min: box needs min <= max in every
+//! component`. [`load_any`] reads either kind; [`load`] only minray scenes.
+//!
 //! The formats are described in `docs/scene-format.md`.
 //!
 //! ```
@@ -16,6 +21,7 @@
 
 mod minray_header;
 mod toml_format;
+mod world_toml;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -27,6 +33,11 @@ use cardray::{
 
 pub use minray_header::parse_minray_header;
 pub use toml_format::parse_toml;
+pub use world_toml::{
+    DEFAULT_AOV, DEFAULT_DEPTH, DEFAULT_FOV, DEFAULT_LIGHT_SAMPLES, DEFAULT_MAX_DEPTH,
+    DEFAULT_SAMPLES, DEFAULT_SHININESS, DEFAULT_SIZE, DEFAULT_THRESHOLD, NamedMaterial, ObjectSpec,
+    ShapeSpec, WorldData, WorldFile, light_kind, parse_world_toml,
+};
 
 /// A scene read from a file, with the render settings the file gives and the line of every
 /// number, for error messages.
@@ -222,21 +233,7 @@ impl SceneFile {
 
 /// A sphere's twelve numbers in [`SPHERE_FIELDS`] order.
 fn sphere_numbers(s: &Sphere<f64>) -> [f64; 12] {
-    let m = &s.material;
-    [
-        s.centre.x,
-        s.centre.y,
-        s.centre.z,
-        s.colour.x,
-        s.colour.y,
-        s.colour.z,
-        s.radius,
-        m.diffuse,
-        m.specular,
-        m.transmission,
-        m.emission,
-        m.refractive_index,
-    ]
+    s.to_minray()
 }
 
 /// Why a scene file could not be read: the file, the line (1-based) when one is known, and
@@ -272,13 +269,56 @@ impl fmt::Display for SceneFileError {
 
 impl std::error::Error for SceneFileError {}
 
-/// Reads a scene file, choosing the format by extension: `.h` is a minray header, `.toml`
-/// a cardray TOML scene. The scene and the file's settings are checked before it is returned.
+/// Reads a minray scene file, choosing the format by extension: `.h` is a minray header,
+/// `.toml` a cardray TOML scene. The scene and the file's settings are checked before it is
+/// returned. A lecture scene (`model = "phong"`) is refused; [`load_any`] reads both.
 pub fn load(path: &Path) -> Result<SceneFile, SceneFileError> {
+    let (kind, text) = read(path)?;
+    match kind {
+        Kind::Header => parse_minray_header(path, &text),
+        Kind::Toml => parse_toml(path, &text),
+    }
+}
+
+/// A scene of either renderer.
+// One value per file read, matched at once: the size difference costs nothing.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnyScene {
+    /// A minray scene: a `.h` header, or a TOML file without `model` (or with
+    /// `model = "classic"`).
+    Minray(SceneFile),
+    /// A lecture scene: a TOML file with `model = "phong"`.
+    World(WorldFile),
+}
+
+/// Reads a scene file of either renderer: `.h` headers and TOML files without a `model` are
+/// minray scenes, TOML files with `model = "phong"` lecture scenes. Checked as [`load`]
+/// checks.
+pub fn load_any(path: &Path) -> Result<AnyScene, SceneFileError> {
+    let (kind, text) = read(path)?;
+    match kind {
+        Kind::Header => parse_minray_header(path, &text).map(AnyScene::Minray),
+        Kind::Toml => match toml_format::probe(path, &text)? {
+            toml_format::Model::Classic => parse_toml(path, &text).map(AnyScene::Minray),
+            toml_format::Model::Phong { .. } => parse_world_toml(path, &text).map(AnyScene::World),
+        },
+    }
+}
+
+/// The two kinds of scene file, by extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Header,
+    Toml,
+}
+
+/// The file's kind (by extension) and text.
+fn read(path: &Path) -> Result<(Kind, String), SceneFileError> {
     let extension = path.extension().and_then(|e| e.to_str());
-    let parse: fn(&Path, &str) -> Result<SceneFile, SceneFileError> = match extension {
-        Some(e) if e.eq_ignore_ascii_case("h") => parse_minray_header,
-        Some(e) if e.eq_ignore_ascii_case("toml") => parse_toml,
+    let kind = match extension {
+        Some(e) if e.eq_ignore_ascii_case("h") => Kind::Header,
+        Some(e) if e.eq_ignore_ascii_case("toml") => Kind::Toml,
         _ => {
             let what = match path.extension() {
                 Some(e) => format!("unknown scene file extension `.{}`", e.to_string_lossy()),
@@ -293,7 +333,7 @@ pub fn load(path: &Path) -> Result<SceneFile, SceneFileError> {
     };
     let text = std::fs::read_to_string(path)
         .map_err(|e| SceneFileError::new(path, None, format!("cannot read the file: {e}")))?;
-    parse(path, &text)
+    Ok((kind, text))
 }
 
 /// The 1-based line of byte `offset` of `text`.
@@ -333,6 +373,43 @@ mod tests {
         let t = load(&dir.join("minray.toml")).unwrap();
         assert_eq!(h.spheres, t.spheres);
         assert_eq!(h.path, dir.join("minray.h"));
+    }
+
+    #[test]
+    fn load_any_reads_both_models_and_load_refuses_lecture_scenes() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/scenes");
+        assert!(matches!(
+            load_any(&dir.join("minray.h")),
+            Ok(AnyScene::Minray(_))
+        ));
+        assert!(matches!(
+            load_any(&dir.join("minray.toml")),
+            Ok(AnyScene::Minray(_))
+        ));
+        let cornell = dir.join("cornell.toml");
+        let Ok(AnyScene::World(w)) = load_any(&cornell) else {
+            panic!("cornell.toml is a lecture scene");
+        };
+        assert_eq!(w.path, cornell);
+        let e = load(&cornell).unwrap_err();
+        assert!(
+            e.message
+                .starts_with("model: this is a lecture (model = \"phong\") scene"),
+            "{e}"
+        );
+        assert!(e.line.is_some());
+    }
+
+    #[test]
+    fn model_classic_is_a_minray_scene_and_other_models_are_refused() {
+        let t = parse_toml(Path::new("t.toml"), "model = \"classic\"\n").unwrap();
+        assert!(t.spheres.is_empty());
+        let e = parse_toml(Path::new("t.toml"), "\nmodel = \"pbr\"\n").unwrap_err();
+        assert_eq!(e.line, Some(2));
+        assert!(
+            e.message.starts_with("model: \"pbr\" is not a model"),
+            "{e}"
+        );
     }
 
     #[test]

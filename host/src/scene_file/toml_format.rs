@@ -48,6 +48,19 @@ const DEFAULT_AOV: f64 = 25.0;
 #[derive(Deserialize)]
 struct Probe {
     format: Option<Spanned<toml::Value>>,
+    model: Option<Spanned<toml::Value>>,
+}
+
+/// Which renderer a TOML scene is for: its top-level `model` key.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Model {
+    /// No `model`, or `model = "classic"`: a minray scene (`[[sphere]]`s).
+    Classic,
+    /// `model = "phong"`: a lecture scene (read by [`super::world_toml`]).
+    Phong {
+        /// The line of the `model` key.
+        line: u32,
+    },
 }
 
 /// Only where each `[[sphere]]` is, to number the sphere an error is in.
@@ -63,6 +76,9 @@ struct Document {
     /// Checked with [`Probe`].
     #[serde(rename = "format")]
     _format: Option<IgnoredAny>,
+    /// Checked with [`Probe`].
+    #[serde(rename = "model")]
+    _model: Option<IgnoredAny>,
     ambient: Option<Triple>,
     render: Option<Render>,
     camera: Option<Camera>,
@@ -120,16 +136,12 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
     let line = |span: Range<usize>| line_of(text, span.start);
     let fail = |line, message: String| SceneFileError::new(path, Some(line), message);
 
-    let probe: Probe = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
-    if let Some(format) = probe.format
-        && format.get_ref().as_integer() != Some(FORMAT)
-    {
+    if let Model::Phong { line } = probe(path, text)? {
         return Err(fail(
-            line(format.span()),
-            format!(
-                "format {} is not supported: this cardray reads format {FORMAT}",
-                format.get_ref()
-            ),
+            line,
+            "model: this is a lecture (model = \"phong\") scene; only minray scenes (no model, \
+             or model = \"classic\") are read here"
+                .to_owned(),
         ));
     }
     let doc: Document = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
@@ -246,6 +258,43 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
     .checked()
 }
 
+/// Reads a TOML scene's `format` and `model` before anything else, so that a newer file is
+/// refused for its format, and a file is read by the reader of its model, rather than
+/// refused for a key the other reader does not know.
+pub(super) fn probe(path: &Path, text: &str) -> Result<Model, SceneFileError> {
+    let line = |span: Range<usize>| line_of(text, span.start);
+    let fail = |line, message: String| SceneFileError::new(path, Some(line), message);
+    let probe: Probe = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
+    if let Some(format) = probe.format
+        && format.get_ref().as_integer() != Some(FORMAT)
+    {
+        return Err(fail(
+            line(format.span()),
+            format!(
+                "format {} is not supported: this cardray reads format {FORMAT}",
+                format.get_ref()
+            ),
+        ));
+    }
+    match probe.model {
+        None => Ok(Model::Classic),
+        Some(model) => match model.get_ref().as_str() {
+            Some("classic") => Ok(Model::Classic),
+            Some("phong") => Ok(Model::Phong {
+                line: line(model.span()),
+            }),
+            _ => Err(fail(
+                line(model.span()),
+                format!(
+                    "model: {} is not a model: expected \"classic\" (minray) or \"phong\" (the \
+                     lecture's renderer)",
+                    model.get_ref()
+                ),
+            )),
+        },
+    }
+}
+
 /// A toml error as a [`SceneFileError`]: its line, and its message prefixed with where in
 /// the scene it is (`sphere 2, centre: ...`, `render.depth: ...`), in plainer words.
 fn toml_error(path: &Path, text: &str, error: toml::de::Error) -> SceneFileError {
@@ -280,7 +329,7 @@ fn toml_error(path: &Path, text: &str, error: toml::de::Error) -> SceneFileError
 
 /// The dotted key path toml records for an error (`render.depth`), if any. toml prints it
 /// as `in `...`` when the error has no input attached.
-fn key_path(mut error: toml::de::Error) -> Option<String> {
+pub(super) fn key_path(mut error: toml::de::Error) -> Option<String> {
     error.set_input(None);
     let shown = error.to_string();
     let last = shown.trim_end().lines().last()?;
@@ -300,7 +349,7 @@ fn sphere_number(text: &str, offset: usize) -> Option<usize> {
 }
 
 /// serde's wording, with Rust type names replaced by what a scene's author writes.
-fn plain_words(message: &str) -> String {
+pub(super) fn plain_words(message: &str) -> String {
     message
         .replace(
             "expected u32",

@@ -1,0 +1,278 @@
+//! Golden images of the example scenes (`examples/scenes/*.toml` with `model = "phong"`).
+//!
+//! Each scene is rendered small (64 pixels wide, its own aspect ratio) with few camera rays
+//! (2 x 2 for regular and jittered sampling, at most 2 splits for adaptive), in `f64`, and
+//! compared with `tests/golden/<name>.png`.
+//!
+//! - **Tolerance: zero**, byte for byte. Every number the renderer computes is an IEEE-754
+//!   operation in a fixed order (Rust does not contract `a * b + c` into a fused
+//!   multiply-add), the only transcendental functions (`sqrt`, `sin`, `cos`, `tan`, in the
+//!   core and in glam's rotations) come from the `libm` crate, which is software and gives
+//!   the same bits on every target, and the random numbers are PCG32 streams seeded per
+//!   pixel. So the same source gives the same bytes on any machine, and any difference is
+//!   a change in what the renderer computes: look at it, then bless it if it is meant.
+//! - **Regenerating**: `CARDRAY_BLESS=1 cargo test --test scenes` rewrites the goldens
+//!   (see `tests/golden/README.md`). A failing test writes what it rendered to
+//!   `<target>/tmp/scenes/<name>.png` for comparison.
+//! - **Order and threads**: the picture is the same bytes for 1, 2 and 3 threads and for
+//!   pixels computed bottom row first, right to left.
+//! - **f32 against f64**: close, not equal. f32 carries about 7 digits where f64 carries 16,
+//!   so channels differ by a level or two, and a pixel whose ray grazes a silhouette, a
+//!   shadow edge or a refraction can flip. The bounds, with the worst measured over these
+//!   scenes in brackets: the mean channel difference is at most 0.05 levels (0.002, cornell),
+//!   and at least 99.5 % of the channels are within 2 levels (99.98 %, polygons, whose
+//!   largest difference is 3 levels; every other scene is within 1).
+
+use std::path::{Path, PathBuf};
+
+use cardray::{PixelRenderer, Real, Rgb8, Sampling, WorldRenderer, WorldSettings};
+use cardray_host::parallel::{Threads, render_pixels};
+use cardray_host::scene_file::{self, AnyScene, WorldFile};
+
+/// The example scenes with golden images.
+const SCENES: [&str; 7] = [
+    "cornell",
+    "primitives",
+    "transforms",
+    "polygons",
+    "dof",
+    "soft-shadows",
+    "whitted",
+];
+
+/// Golden pictures are this wide; the height keeps the scene's aspect ratio.
+const WIDTH: u32 = 64;
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn load(name: &str) -> WorldFile {
+    let path = repo().join(format!("examples/scenes/{name}.toml"));
+    match scene_file::load_any(&path) {
+        Ok(AnyScene::World(w)) => w,
+        Ok(AnyScene::Minray(_)) => panic!("{name}.toml is not a lecture scene"),
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// The scene's settings, made small and cheap.
+fn small(file: &WorldFile) -> WorldSettings {
+    let mut s = file.settings;
+    let height =
+        (u64::from(WIDTH) * u64::from(s.height) + u64::from(s.width) / 2) / u64::from(s.width);
+    s.height = u32::try_from(height).unwrap().max(1);
+    s.width = WIDTH;
+    s.sampling = match s.sampling {
+        Sampling::Regular { n } => Sampling::Regular { n: n.min(2) },
+        Sampling::Jittered { n } => Sampling::Jittered { n: n.min(2) },
+        Sampling::Adaptive {
+            threshold,
+            max_depth,
+        } => Sampling::Adaptive {
+            threshold,
+            max_depth: max_depth.min(2),
+        },
+        Sampling::Centre => Sampling::Centre,
+    };
+    s
+}
+
+/// The picture as RGB bytes, rendered on `threads` threads.
+fn render<R: Real + Sync>(file: &WorldFile, settings: &WorldSettings, threads: Threads) -> Vec<u8> {
+    file.data::<R>().with_world(|world| {
+        let renderer = WorldRenderer::new(world, settings).expect("the scene renders");
+        let (pixels, stats) = render_pixels(&renderer, threads);
+        assert_eq!(stats.pixels, u64::from(settings.width * settings.height));
+        bytes(&pixels)
+    })
+}
+
+fn bytes(pixels: &[Rgb8]) -> Vec<u8> {
+    pixels.iter().flat_map(|p| p.to_array()).collect()
+}
+
+fn golden_path(name: &str) -> PathBuf {
+    repo().join(format!("tests/golden/{name}.png"))
+}
+
+fn save_png(path: &Path, settings: &WorldSettings, rgb: &[u8]) {
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    image::save_buffer(
+        path,
+        rgb,
+        settings.width,
+        settings.height,
+        image::ExtendedColorType::Rgb8,
+    )
+    .unwrap();
+}
+
+/// Channel differences: (largest, mean, share within 2 levels).
+fn difference(a: &[u8], b: &[u8]) -> (u8, f64, f64) {
+    assert_eq!(a.len(), b.len());
+    let d: Vec<u8> = a.iter().zip(b).map(|(x, y)| x.abs_diff(*y)).collect();
+    let max = d.iter().copied().max().unwrap_or(0);
+    let mean = d.iter().map(|&v| f64::from(v)).sum::<f64>() / d.len() as f64;
+    let within = d.iter().filter(|&&v| v <= 2).count() as f64 / d.len() as f64;
+    (max, mean, within)
+}
+
+fn check_golden(name: &str) {
+    let file = load(name);
+    let settings = small(&file);
+    let rgb = render::<f64>(&file, &settings, Threads::AllCores);
+    let golden = golden_path(name);
+    if std::env::var_os("CARDRAY_BLESS").is_some_and(|v| v != "0") {
+        save_png(&golden, &settings, &rgb);
+        eprintln!("blessed {}", golden.display());
+        return;
+    }
+    let expected = image::open(&golden)
+        .unwrap_or_else(|e| {
+            panic!(
+                "{}: {e}; to make it, run CARDRAY_BLESS=1 cargo test --test scenes",
+                golden.display()
+            )
+        })
+        .to_rgb8();
+    let actual_path = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("scenes/{name}.png"));
+    if expected.dimensions() != (settings.width, settings.height) {
+        save_png(&actual_path, &settings, &rgb);
+        panic!(
+            "{name}: the golden is {:?}, the render {}x{}",
+            expected.dimensions(),
+            settings.width,
+            settings.height
+        );
+    }
+    if expected.as_raw() != &rgb {
+        save_png(&actual_path, &settings, &rgb);
+        let (max, mean, _) = difference(expected.as_raw(), &rgb);
+        let pixels = expected
+            .as_raw()
+            .chunks(3)
+            .zip(rgb.chunks(3))
+            .filter(|(a, b)| a != b)
+            .count();
+        panic!(
+            "{name}: {pixels} of {} pixels differ from {} (largest channel difference {max}, \
+             mean {mean:.3}); the render is at {}. If the change is meant, run \
+             CARDRAY_BLESS=1 cargo test --test scenes",
+            settings.width * settings.height,
+            golden.display(),
+            actual_path.display()
+        );
+    }
+}
+
+#[test]
+fn cornell() {
+    check_golden("cornell");
+}
+
+#[test]
+fn primitives() {
+    check_golden("primitives");
+}
+
+#[test]
+fn transforms() {
+    check_golden("transforms");
+}
+
+#[test]
+fn polygons() {
+    check_golden("polygons");
+}
+
+#[test]
+fn dof() {
+    check_golden("dof");
+}
+
+#[test]
+fn soft_shadows() {
+    check_golden("soft-shadows");
+}
+
+#[test]
+fn whitted() {
+    check_golden("whitted");
+}
+
+#[test]
+fn every_lecture_example_has_a_golden_test() {
+    let mut found: Vec<String> = std::fs::read_dir(repo().join("examples/scenes"))
+        .unwrap()
+        .filter_map(|e| {
+            let path = e.unwrap().path();
+            let text = std::fs::read_to_string(&path).ok()?;
+            let phong = path.extension()? == "toml"
+                && text
+                    .lines()
+                    .any(|l| l.trim_start().starts_with("model = \"phong\""));
+            phong.then(|| path.file_stem().unwrap().to_string_lossy().into_owned())
+        })
+        .collect();
+    found.sort();
+    let mut listed: Vec<String> = SCENES.iter().map(|s| (*s).to_owned()).collect();
+    listed.sort();
+    assert_eq!(found, listed);
+}
+
+/// Threads 1, 2, 3 and the reverse pixel order give the same bytes, for every scene.
+#[test]
+fn same_bytes_for_any_thread_count_and_order() {
+    for name in SCENES {
+        let file = load(name);
+        let mut settings = small(&file);
+        // Smaller still: this renders every scene four times.
+        settings.width = 32;
+        settings.height = settings.height.div_ceil(2);
+        let one = render::<f64>(&file, &settings, Threads::Count(1));
+        for n in [2, 3] {
+            assert!(
+                render::<f64>(&file, &settings, Threads::Count(n)) == one,
+                "{name}: {n} threads differ from 1"
+            );
+        }
+        let reversed = file.data::<f64>().with_world(|world| {
+            let renderer = WorldRenderer::new(world, &settings).unwrap();
+            let (w, h) = (renderer.width(), renderer.height());
+            let mut pixels = vec![Rgb8::default(); (w * h) as usize];
+            for y in (0..h).rev() {
+                for x in (0..w).rev() {
+                    pixels[(y * w + x) as usize] = renderer.pixel_and_samples(x, y).0;
+                }
+            }
+            bytes(&pixels)
+        });
+        assert!(reversed == one, "{name}: the reverse order differs");
+    }
+}
+
+/// f32 pictures are close to f64 ones (the bounds and measured figures are in the module
+/// comment).
+#[test]
+fn f32_is_close_to_f64() {
+    let mut report = Vec::new();
+    for name in SCENES {
+        let file = load(name);
+        let settings = small(&file);
+        let a = render::<f64>(&file, &settings, Threads::AllCores);
+        let b = render::<f32>(&file, &settings, Threads::AllCores);
+        let (max, mean, within) = difference(&a, &b);
+        report.push(format!(
+            "{name}: largest {max}, mean {mean:.3}, within 2 levels {:.2} %",
+            within * 100.0
+        ));
+        assert!(
+            mean <= 0.05 && within >= 0.995,
+            "{name}: f32 is too far from f64: mean channel difference {mean:.3} (bound 0.05), \
+             {:.2} % within 2 levels (bound 99.5 %)",
+            within * 100.0
+        );
+    }
+    eprintln!("{}", report.join("\n"));
+}
