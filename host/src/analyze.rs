@@ -1,0 +1,871 @@
+//! `cardray analyze`: what a scene needs, and what firmware for it can leave out.
+//!
+//! - **The least number format** that meets an error bound, found by rendering: the scene
+//!   at a modest size (`--size`, 64 pixels across by default) with its own sampling and
+//!   depth, in Q16.16, Q32.32, `f32` and `f64` (cheapest first on an FPU-less part), each
+//!   with exact and fast maths, compared with `f64` and exact maths. The default bound is
+//!   the README's: at most 0.1 % of pixels (`--max-error 0.001`) with a channel more than
+//!   2 levels off (`--levels 2`).
+//! - **Capacities**: spheres or objects (by kind), lights, materials, polygon vertices,
+//!   depth, rays per pixel, the row buffer.
+//! - **The worst-case stack** at the scene's depth, from the per-level figure measured on
+//!   the Cortex-M4F in `docs/footprint.md` when that file gives one, else "not measured".
+//! - **Features**: which primitive kinds, lights, materials, camera and sampling the scene
+//!   uses, and the core's cargo features that compile in only those primitives
+//!   (`--no-default-features --features shape-...`).
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use cardray::shapes::FillRule;
+use cardray::{Camera, Light, MinrayVariant, Rgb8, Sampling};
+use clap::Args;
+
+use crate::chart::{ChartScene, Config, Format, ImageError, Maths, compare};
+use crate::parallel::{self, Threads};
+use crate::scene_file::{self, AnyScene, SceneFile, ShapeSpec, WorldFile};
+
+/// `cardray analyze SCENE [--max-error E]`.
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    /// The scene: a minray contest header (`.h`) or a TOML scene (`.toml`).
+    pub scene: PathBuf,
+    /// The error bound: the largest share of pixels (0 to 1) allowed to be more than
+    /// `--levels` off the `f64` picture.
+    #[arg(long, value_name = "E", default_value_t = 0.001)]
+    pub max_error: f64,
+    /// Levels of 255 a channel may differ without counting as off.
+    #[arg(long, value_name = "L", default_value_t = 2)]
+    pub levels: u8,
+    /// minray's constant set. Default: the scene's choice, else listing.
+    #[arg(long, value_enum)]
+    pub minray_variant: Option<crate::chart::VariantChoice>,
+    /// Width of the test renders (the height keeps the scene's aspect ratio).
+    #[arg(long, value_name = "N", default_value_t = 64,
+          value_parser = clap::value_parser!(u32).range(1..=4096))]
+    pub size: u32,
+}
+
+/// The cargo features of `cardray-core` that gate primitives (sphere and plane are always
+/// in), with the scene files' names of the shapes they bring.
+pub const SHAPE_FEATURES: [(&str, &str); 5] = [
+    ("cylinder", "shape-cylinder"),
+    ("cone", "shape-cone"),
+    ("box", "shape-box"),
+    ("triangle", "shape-triangle"),
+    ("polygon", "shape-polygon"),
+];
+
+/// What a scene uses and how much of it, independent of rendering.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Requirements {
+    /// `minray` or `lecture`.
+    pub renderer: &'static str,
+    /// `(what, how many)`, in report order.
+    pub capacities: Vec<(String, u64)>,
+    /// Primitive kinds, as scene files name them.
+    pub shapes: BTreeSet<&'static str>,
+    /// Features beyond the primitives (lights, materials, camera, sampling), in words.
+    pub features: BTreeSet<String>,
+    /// Recursion depth.
+    pub depth: u32,
+}
+
+impl Requirements {
+    /// The core's shape features this scene needs.
+    pub fn cargo_features(&self) -> Vec<&'static str> {
+        SHAPE_FEATURES
+            .iter()
+            .filter(|(shape, _)| self.shapes.contains(shape))
+            .map(|&(_, feature)| feature)
+            .collect()
+    }
+
+    /// `--no-default-features --features shape-box,shape-polygon` for cargo.
+    pub fn cargo_flags(&self) -> String {
+        let features = self.cargo_features();
+        if features.is_empty() {
+            "--no-default-features".to_owned()
+        } else {
+            format!("--no-default-features --features {}", features.join(","))
+        }
+    }
+
+    fn capacity(&mut self, what: impl Into<String>, n: impl TryInto<u64>) {
+        self.capacities
+            .push((what.into(), n.try_into().unwrap_or(u64::MAX)));
+    }
+}
+
+/// What a minray scene needs.
+pub fn minray_requirements(file: &SceneFile) -> Requirements {
+    let mut r = Requirements {
+        renderer: "minray",
+        depth: file.depth,
+        ..Requirements::default()
+    };
+    let lights = file
+        .spheres
+        .iter()
+        .filter(|s| s.material.emission != 0.0)
+        .count();
+    r.capacity("spheres", file.spheres.len());
+    r.capacity("lights (spheres with kl != 0)", lights);
+    r.capacity("materials (one per sphere)", file.spheres.len());
+    r.capacity("depth", file.depth);
+    r.capacity("row buffer bytes (3 per pixel)", 3 * u64::from(file.width));
+    r.shapes.insert("sphere");
+    r.features.insert("minray camera".to_owned());
+    let any =
+        |f: fn(&cardray::Material<f64>) -> f64| file.spheres.iter().any(|s| f(&s.material) != 0.0);
+    if any(|m| m.specular) {
+        r.features.insert("reflection (ks)".to_owned());
+    }
+    if any(|m| m.transmission) {
+        r.features.insert("refraction (kt)".to_owned());
+    }
+    if any(|m| m.diffuse) {
+        r.features
+            .insert("diffuse shading and shadow rays (kd)".to_owned());
+    }
+    r
+}
+
+/// What a lecture scene needs.
+pub fn world_requirements(file: &WorldFile) -> Requirements {
+    let mut r = Requirements {
+        renderer: "lecture",
+        depth: file.settings.depth,
+        ..Requirements::default()
+    };
+    r.capacity("objects", file.objects.len());
+    for kind in [
+        "sphere", "plane", "cylinder", "cone", "box", "triangle", "polygon",
+    ] {
+        let n = file
+            .objects
+            .iter()
+            .filter(|o| o.shape.kind() == kind)
+            .count();
+        if n > 0 {
+            let plural = if kind == "box" { "boxes" } else { "" };
+            if plural.is_empty() {
+                r.capacity(format!("  {kind}s"), n);
+            } else {
+                r.capacity(format!("  {plural}"), n);
+            }
+            r.shapes.insert(kind);
+        }
+    }
+    let polygon_vertices: Vec<usize> = file
+        .objects
+        .iter()
+        .filter_map(|o| match o.shape {
+            ShapeSpec::Polygon { vertices, .. } => file.vertex_arrays.get(vertices).map(Vec::len),
+            _ => None,
+        })
+        .collect();
+    if !polygon_vertices.is_empty() {
+        r.capacity(
+            "polygon vertices (all polygons)",
+            polygon_vertices.iter().sum::<usize>(),
+        );
+        r.capacity(
+            "polygon vertices (largest polygon)",
+            polygon_vertices.iter().copied().max().unwrap_or(0),
+        );
+    }
+    r.capacity("lights", file.lights.len());
+    let used: BTreeSet<usize> = file.objects.iter().map(|o| o.material).collect();
+    r.capacity("materials", file.materials.len());
+    r.capacity("materials used", used.len());
+    r.capacity("depth", file.settings.depth);
+    let camera_rays = match file.settings.sampling {
+        Sampling::Centre => 1,
+        Sampling::Regular { n } | Sampling::Jittered { n } => u64::from(n) * u64::from(n),
+        Sampling::Adaptive { max_depth, .. } => {
+            // Corners, and five more points per split square: at most (2^d + 1)^2.
+            let side = (1_u64 << max_depth) + 1;
+            side * side
+        }
+    };
+    r.capacity("camera rays per pixel (at most)", camera_rays);
+    let shadow_rays: u64 = file
+        .lights
+        .iter()
+        .map(|l| u64::from(l.samples_per_axis()).pow(2))
+        .sum();
+    r.capacity("shadow rays per shaded point", shadow_rays);
+    r.capacity(
+        "row buffer bytes (3 per pixel)",
+        3 * u64::from(file.settings.width),
+    );
+
+    // Features.
+    let transformed = file
+        .objects
+        .iter()
+        .filter(|o| o.transform.is_some())
+        .count();
+    if transformed > 0 {
+        r.features
+            .insert(format!("transforms ({transformed} objects)"));
+    }
+    for o in &file.objects {
+        match o.shape {
+            ShapeSpec::Triangle {
+                normals: Some(_), ..
+            } => {
+                r.features
+                    .insert("triangles with vertex normals".to_owned());
+            }
+            ShapeSpec::Polygon { rule, .. } => {
+                r.features.insert(
+                    match rule {
+                        FillRule::Convex => "convex polygons (half-planes)",
+                        FillRule::NonZero => "polygons by winding number",
+                        FillRule::EvenOdd => "polygons by crossings (even-odd)",
+                    }
+                    .to_owned(),
+                );
+            }
+            _ => {}
+        }
+    }
+    for l in &file.lights {
+        r.features.insert(
+            match l {
+                Light::Point { .. } => "point lights",
+                Light::Directional { .. } => "directional lights",
+                Light::Sphere { .. } => "sphere area lights (soft shadows)",
+                Light::Rectangle { .. } => "rectangle area lights (soft shadows)",
+            }
+            .to_owned(),
+        );
+    }
+    for &m in &used {
+        let Some(m) = file.materials.get(m).map(|m| &m.material) else {
+            continue;
+        };
+        if m.specular != 0.0 {
+            r.features.insert("Phong highlights (specular)".to_owned());
+        }
+        if m.reflection != 0.0 {
+            r.features.insert("reflection".to_owned());
+        }
+        if m.transmission != 0.0 {
+            r.features.insert("refraction".to_owned());
+        }
+    }
+    r.features.insert(
+        match file.camera {
+            Camera::Minray { .. } => "minray camera",
+            Camera::LookAt(c) if c.aperture > 0.0 => "thin lens (depth of field)",
+            Camera::LookAt(_) => "look-at pinhole camera",
+        }
+        .to_owned(),
+    );
+    r.features.insert(match file.settings.sampling {
+        Sampling::Centre => "one camera ray per pixel".to_owned(),
+        Sampling::Regular { n } => format!("regular {n}x{n} supersampling"),
+        Sampling::Jittered { n } => format!("jittered {n}x{n} supersampling"),
+        Sampling::Adaptive { .. } => "adaptive supersampling".to_owned(),
+    });
+    r
+}
+
+/// One format's test render against `f64`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FormatCheck {
+    /// The format.
+    pub format: Format,
+    /// The maths.
+    pub maths: Maths,
+    /// Share of pixels off by more than the levels, and the picture error; or why the
+    /// format refused the scene.
+    pub result: Result<(f64, ImageError), String>,
+}
+
+impl FormatCheck {
+    /// Whether the render met the bound.
+    pub fn meets(&self, max_share: f64) -> bool {
+        matches!(self.result, Ok((share, _)) if share <= max_share)
+    }
+}
+
+/// The first format (in [`Format::ALL`] order) whose exact maths meets `max_share`.
+pub fn least_format(checks: &[FormatCheck], max_share: f64) -> Option<Format> {
+    Format::ALL.into_iter().find(|&f| {
+        checks
+            .iter()
+            .any(|c| c.format == f && c.maths == Maths::Exact && c.meets(max_share))
+    })
+}
+
+/// Renders the scene in every format and maths at `size` across (with the scene's own
+/// sampling and depth) and compares each with `f64`, exact.
+pub fn check_formats(scene: ChartScene<'_>, size: u32, levels: u8) -> Vec<FormatCheck> {
+    let (depth, sampling) = match scene {
+        ChartScene::Minray(file, _) => (file.depth, Sampling::Centre),
+        ChartScene::World(file) => (file.settings.depth, file.settings.sampling),
+    };
+    let size = crate::chart::picture_size(scene, size);
+    let config = |format, maths| Config {
+        format,
+        maths,
+        depth,
+        sampling,
+        reference: false,
+    };
+    let render = |format, maths| render_all_cores(scene, &config(format, maths), size);
+    let reference = render(Format::F64, Maths::Exact);
+    let mut checks = Vec::new();
+    for format in Format::ALL {
+        for maths in [Maths::Exact, Maths::Fast] {
+            let result = match (&reference, render(format, maths)) {
+                (Err(why), _) => Err(format!("the f64 reference was refused: {why}")),
+                (_, Err(why)) => Err(why),
+                (Ok(want), Ok(got)) => Ok((
+                    ImageError::share_off_by_more_than(&got, want, levels),
+                    compare(&got, want),
+                )),
+            };
+            checks.push(FormatCheck {
+                format,
+                maths,
+                result,
+            });
+        }
+    }
+    checks
+}
+
+/// A configuration's picture, rendered on every core (the pictures do not depend on it).
+fn render_all_cores(
+    scene: ChartScene<'_>,
+    config: &Config,
+    size: (u32, u32),
+) -> Result<Vec<Rgb8>, String> {
+    // `render_config` times one thread; for a test render only the pixels matter, so the
+    // same job goes through the parallel renderer instead.
+    struct Parallel<'a> {
+        scene: ChartScene<'a>,
+        config: Config,
+        size: (u32, u32),
+    }
+    impl crate::chart::InReal for Parallel<'_> {
+        type Output = Result<Vec<Rgb8>, String>;
+        fn call<R: cardray::Real + Sync>(self) -> Self::Output {
+            use cardray::{
+                RenderSettings, Renderer, Scene, Sphere, Vec3, WorldRenderer, WorldSettings,
+            };
+            let (width, height) = self.size;
+            match self.scene {
+                ChartScene::Minray(file, variant) => {
+                    let spheres: Vec<Sphere<R>> =
+                        file.spheres.iter().map(Sphere::from_f64).collect();
+                    let scene =
+                        Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
+                    let settings = RenderSettings {
+                        width,
+                        height,
+                        depth: self.config.depth,
+                        variant,
+                        hit_strategy: R::DEFAULT_HIT_STRATEGY,
+                    };
+                    let r = Renderer::new(&scene, &settings).map_err(|e| e.to_string())?;
+                    Ok(parallel::render_pixels(&r, Threads::AllCores).0)
+                }
+                ChartScene::World(file) => {
+                    let settings = WorldSettings {
+                        width,
+                        height,
+                        depth: self.config.depth,
+                        sampling: self.config.sampling,
+                        seed: file.settings.seed,
+                    };
+                    file.data::<R>().with_world(|world| {
+                        let r = WorldRenderer::new(world, &settings)
+                            .map_err(|e| file.locate(&e).message)?;
+                        Ok(parallel::render_pixels(&r, Threads::AllCores).0)
+                    })
+                }
+            }
+        }
+    }
+    crate::chart::with_real(
+        config.format,
+        config.maths,
+        Parallel {
+            scene,
+            config: *config,
+            size,
+        },
+    )
+}
+
+/// The stack figures of `docs/footprint.md` for one target: bytes per recursion level, the
+/// fixed part, and the peaks measured at given depths.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StackFigures {
+    /// The target the figures are for.
+    pub target: String,
+    /// Bytes of stack each recursion level adds.
+    pub per_level: u64,
+    /// Bytes of stack at depth 0 (the render loop and its callers), if known.
+    pub base: Option<u64>,
+    /// `(depth, peak bytes)` as measured.
+    pub measured: Vec<(u32, u64)>,
+}
+
+/// The targets `cardray analyze` reports the stack for: the Cortex-M4F, then the M0.
+pub const STACK_TARGETS: [&str; 2] = ["thumbv7em-none-eabihf", "thumbv6m-none-eabi"];
+
+/// Reads the stack figures for `target` from `docs/footprint.md`'s text: the table whose
+/// header has `target`, `depth 1`, `2`, ... and `per level` columns (the firmware's
+/// "Peak stack against recursion depth"), else a sentence with a number followed by
+/// `bytes per level` (and a `base ... N bytes`).
+pub fn parse_footprint(text: &str, target: &str) -> Option<StackFigures> {
+    let number = |cell: &str| -> Option<u64> {
+        let digits: String = cell.chars().filter(char::is_ascii_digit).collect();
+        digits.parse().ok()
+    };
+    let cells = |line: &str| -> Vec<String> {
+        line.trim()
+            .trim_matches('|')
+            .split('|')
+            .map(|c| c.trim().trim_matches('`').to_ascii_lowercase())
+            .collect()
+    };
+    let mut header: Option<Vec<String>> = None;
+    for line in text.lines() {
+        if !line.trim_start().starts_with('|') {
+            header = None;
+            continue;
+        }
+        let row = cells(line);
+        if row.first().is_some_and(|c| c == "target") && row.iter().any(|c| c == "per level") {
+            header = Some(row);
+            continue;
+        }
+        let Some(head) = &header else { continue };
+        if row.first().map(String::as_str) != Some(target) {
+            continue;
+        }
+        let mut measured = Vec::new();
+        let mut per_level = None;
+        for (name, value) in head.iter().zip(&row).skip(1) {
+            if name == "per level" {
+                per_level = number(value);
+            } else if let (Some(d), Some(v)) = (number(name), number(value)) {
+                measured.push((u32::try_from(d).unwrap_or(u32::MAX), v));
+            }
+        }
+        let per_level = per_level?;
+        let base = measured
+            .iter()
+            .min_by_key(|(d, _)| *d)
+            .map(|&(d, v)| v.saturating_sub(u64::from(d) * per_level));
+        return Some(StackFigures {
+            target: target.to_owned(),
+            per_level,
+            base,
+            measured,
+        });
+    }
+    // Prose: "... 296 bytes per level ...", "base ... 1 208 bytes".
+    let number_before = |line: &str, marker: &str| -> Option<u64> {
+        let lower = line.to_ascii_lowercase();
+        let at = lower.find(marker)?;
+        let head = line[..at].trim_end();
+        let tail: Vec<char> = head
+            .chars()
+            .rev()
+            .take_while(|c| c.is_ascii_digit() || *c == ',' || *c == ' ' || *c == '\u{202f}')
+            .collect();
+        let digits: String = tail
+            .into_iter()
+            .rev()
+            .filter(char::is_ascii_digit)
+            .collect();
+        digits.parse().ok()
+    };
+    let mut per_level = None;
+    let mut base = None;
+    for line in text.lines() {
+        let lower = line.to_ascii_lowercase();
+        if per_level.is_none() {
+            per_level = ["bytes per level", "b per level", "bytes/level"]
+                .iter()
+                .find_map(|m| number_before(line, m));
+        }
+        if base.is_none() && lower.contains("base") && !lower.contains("per level") {
+            base = number_before(line, " bytes");
+        }
+    }
+    per_level.map(|per_level| StackFigures {
+        target: target.to_owned(),
+        per_level,
+        base,
+        measured: Vec::new(),
+    })
+}
+
+/// The worst-case stack at `depth`, in words.
+pub fn describe_stack(figures: Option<&StackFigures>, depth: u32) -> String {
+    let Some(f) = figures else {
+        return "not measured (docs/footprint.md gives no per-level stack figure)".to_owned();
+    };
+    if let Some(&(_, bytes)) = f.measured.iter().find(|(d, _)| *d == depth) {
+        return format!(
+            "{bytes} bytes on {} (measured at depth {depth}; {} bytes per level, \
+             docs/footprint.md)",
+            f.target, f.per_level
+        );
+    }
+    match f.base {
+        Some(base) => format!(
+            "{} bytes on {}: {base} + {depth} levels x {} (docs/footprint.md)",
+            base + u64::from(depth) * f.per_level,
+            f.target,
+            f.per_level
+        ),
+        None => format!(
+            "{} bytes on {} for {depth} levels x {}, plus the render loop's frame \
+             (docs/footprint.md)",
+            u64::from(depth) * f.per_level,
+            f.target,
+            f.per_level
+        ),
+    }
+}
+
+/// The report for a scene.
+pub fn report(
+    scene: &Path,
+    req: &Requirements,
+    checks: &[FormatCheck],
+    args: &AnalyzeArgs,
+    stack: &[StackFigures],
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "scene: {} ({} renderer)", scene.display(), req.renderer);
+    let _ = writeln!(
+        s,
+        "\nnumber format (test renders {} px across, against f64 exact; bound: at most {:.3} % \
+         of pixels more than {} levels off):",
+        args.size,
+        100.0 * args.max_error,
+        args.levels
+    );
+    for c in checks {
+        let verdict = match &c.result {
+            Err(why) => format!("refused: {why}"),
+            Ok((share, e)) => format!(
+                "{:>7.3} % off, {:>6} dB, max {:>3}  {}",
+                100.0 * share,
+                if e.psnr_db.is_infinite() {
+                    "inf".to_owned()
+                } else {
+                    format!("{:.1}", e.psnr_db)
+                },
+                e.max_abs,
+                if c.meets(args.max_error) {
+                    "meets"
+                } else {
+                    "fails"
+                }
+            ),
+        };
+        let _ = writeln!(
+            s,
+            "  {:<7} {:<5}  {verdict}",
+            c.format.name(),
+            c.maths.name()
+        );
+    }
+    match least_format(checks, args.max_error) {
+        Some(f) => {
+            let fast = checks
+                .iter()
+                .any(|c| c.format == f && c.maths == Maths::Fast && c.meets(args.max_error));
+            let _ = writeln!(
+                s,
+                "  least format: {}{}",
+                f.name(),
+                if fast {
+                    " (fast maths meets the bound too)"
+                } else {
+                    " (exact maths; fast maths does not meet the bound)"
+                }
+            );
+        }
+        None => {
+            let _ = writeln!(s, "  least format: none meets the bound");
+        }
+    }
+    let f32_meets = checks
+        .iter()
+        .any(|c| c.format == Format::F32 && c.maths == Maths::Exact && c.meets(args.max_error));
+    let _ = writeln!(
+        s,
+        "  (order of cost on an FPU-less part such as the Cortex-M0; on a part with a \
+         single-precision FPU such as the M4F, f32 is cheapest: it {} the bound)",
+        if f32_meets { "meets" } else { "does not meet" }
+    );
+    let _ = writeln!(s, "\ncapacities:");
+    for (what, n) in &req.capacities {
+        let _ = writeln!(s, "  {what}: {n}");
+    }
+    let _ = writeln!(s, "\nworst-case stack at depth {}:", req.depth);
+    if stack.is_empty() {
+        let _ = writeln!(s, "  {}", describe_stack(None, req.depth));
+    }
+    for f in stack {
+        let _ = writeln!(s, "  {}", describe_stack(Some(f), req.depth));
+    }
+    if req.renderer == "lecture" && !stack.is_empty() {
+        let _ = writeln!(
+            s,
+            "  (measured with minray's renderer; the lecture renderer's frames are not measured)"
+        );
+    }
+    let shapes: Vec<&str> = req.shapes.iter().copied().collect();
+    let _ = writeln!(s, "\nprimitives: {}", shapes.join(", "));
+    let _ = writeln!(s, "features:");
+    for f in &req.features {
+        let _ = writeln!(s, "  {f}");
+    }
+    let unused: Vec<&str> = SHAPE_FEATURES
+        .iter()
+        .filter(|(shape, _)| !req.shapes.contains(shape))
+        .map(|&(shape, _)| shape)
+        .collect();
+    if req.renderer == "minray" {
+        let _ = writeln!(
+            s,
+            "\nfirmware: minray's renderer uses none of the lecture's primitives; build the core \
+             with\n  {}",
+            req.cargo_flags()
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "\nfirmware can drop: {}; build the core with\n  {}",
+            if unused.is_empty() {
+                "no primitive (the scene uses them all)".to_owned()
+            } else {
+                unused.join(", ")
+            },
+            req.cargo_flags()
+        );
+    }
+    let features = req.cargo_features();
+    let _ = writeln!(
+        s,
+        "  cardray-core = {{ path = \"...\", default-features = false{} }}",
+        if features.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", features = [{}]",
+                features
+                    .iter()
+                    .map(|f| format!("\"{f}\""))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
+    );
+    s
+}
+
+/// Runs `cardray analyze`.
+pub fn run(args: &AnalyzeArgs) -> Result<(), String> {
+    if !(0.0..=1.0).contains(&args.max_error) {
+        return Err(format!(
+            "--max-error {} must be a share of pixels from 0 to 1",
+            args.max_error
+        ));
+    }
+    let any = scene_file::load_any(&args.scene).map_err(|e| e.to_string())?;
+    let (req, scene) = match &any {
+        AnyScene::Minray(file) => {
+            let variant = match args.minray_variant {
+                Some(crate::chart::VariantChoice::Card) => MinrayVariant::Card,
+                Some(crate::chart::VariantChoice::Listing) => MinrayVariant::Listing,
+                None => file.variant.unwrap_or_default(),
+            };
+            let mut req = minray_requirements(file);
+            req.features.insert(format!("{} constants", variant.name()));
+            (req, ChartScene::Minray(file, variant))
+        }
+        AnyScene::World(file) => {
+            if args.minray_variant.is_some() {
+                return Err("--minray-variant applies to minray scenes only".to_owned());
+            }
+            (world_requirements(file), ChartScene::World(file))
+        }
+    };
+    let checks = check_formats(scene, args.size, args.levels);
+    let footprint = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/footprint.md");
+    let text = std::fs::read_to_string(footprint).unwrap_or_default();
+    let stack: Vec<StackFigures> = STACK_TARGETS
+        .iter()
+        .filter_map(|t| parse_footprint(&text, t))
+        .collect();
+    print!("{}", report(&args.scene, &req, &checks, args, &stack));
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scenes() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/scenes")
+    }
+
+    fn world(name: &str) -> WorldFile {
+        match scene_file::load_any(&scenes().join(name)).unwrap() {
+            AnyScene::World(w) => w,
+            AnyScene::Minray(_) => panic!("{name} is a lecture scene"),
+        }
+    }
+
+    #[test]
+    fn minray_scene_needs_spheres_only() {
+        let file = scene_file::load(&scenes().join("minray.h")).unwrap();
+        let r = minray_requirements(&file);
+        assert_eq!(r.shapes.iter().copied().collect::<Vec<_>>(), ["sphere"]);
+        assert!(r.capacities.contains(&("spheres".to_owned(), 5)));
+        assert!(
+            r.capacities
+                .contains(&("lights (spheres with kl != 0)".to_owned(), 3))
+        );
+        assert!(r.features.contains("refraction (kt)"));
+        assert_eq!(r.cargo_flags(), "--no-default-features");
+        assert_eq!(r.depth, 3);
+    }
+
+    #[test]
+    fn primitives_scene_needs_every_shape_feature() {
+        let r = world_requirements(&world("primitives.toml"));
+        assert_eq!(
+            r.cargo_features(),
+            [
+                "shape-cylinder",
+                "shape-cone",
+                "shape-box",
+                "shape-triangle",
+                "shape-polygon"
+            ]
+        );
+        assert!(r.features.contains("point lights"));
+        assert!(r.features.contains("directional lights"));
+        assert!(r.features.contains("triangles with vertex normals"));
+    }
+
+    #[test]
+    fn cornell_box_needs_boxes_polygons_and_area_lights() {
+        let r = world_requirements(&world("cornell.toml"));
+        assert_eq!(
+            r.shapes.iter().copied().collect::<Vec<_>>(),
+            ["box", "plane", "polygon"]
+        );
+        assert_eq!(
+            r.cargo_flags(),
+            "--no-default-features --features shape-box,shape-polygon"
+        );
+        assert!(r.features.contains("rectangle area lights (soft shadows)"));
+        assert!(r.features.iter().any(|f| f.starts_with("jittered 4x4")));
+        assert!(
+            r.capacities
+                .iter()
+                .any(|(what, n)| what == "polygon vertices (all polygons)" && *n > 0)
+        );
+    }
+
+    #[test]
+    fn thin_lens_is_a_feature() {
+        let r = world_requirements(&world("dof.toml"));
+        assert!(r.features.contains("thin lens (depth of field)"), "{r:?}");
+        assert_eq!(r.cargo_flags(), "--no-default-features");
+    }
+
+    #[test]
+    fn least_format_is_the_cheapest_exact_one_that_meets_the_bound() {
+        let e = ImageError {
+            psnr_db: 40.0,
+            mean_abs: 0.1,
+            max_abs: 9,
+            share_off_by_more_than_2: 0.0,
+        };
+        let check = |format, maths, share: Option<f64>| FormatCheck {
+            format,
+            maths,
+            result: share.map(|s| (s, e)).ok_or_else(|| "refused".to_owned()),
+        };
+        let checks = [
+            check(Format::Q16_16, Maths::Exact, None),
+            check(Format::Q16_16, Maths::Fast, Some(0.0)),
+            check(Format::Q32_32, Maths::Exact, Some(0.01)),
+            check(Format::F32, Maths::Exact, Some(0.0005)),
+            check(Format::F64, Maths::Exact, Some(0.0)),
+        ];
+        assert_eq!(least_format(&checks, 0.001), Some(Format::F32));
+        assert_eq!(least_format(&checks, 0.02), Some(Format::Q32_32));
+        assert_eq!(least_format(&checks[..3], 0.001), None);
+    }
+
+    #[test]
+    fn the_test_renders_find_a_format_for_minray() {
+        let file = scene_file::load(&scenes().join("minray.h")).unwrap();
+        let scene = ChartScene::Minray(&file, MinrayVariant::Card);
+        let checks = check_formats(scene, 16, 2);
+        assert_eq!(checks.len(), 8);
+        // f64 against itself.
+        let f64_exact = &checks[6];
+        assert_eq!(
+            (f64_exact.format, f64_exact.maths),
+            (Format::F64, Maths::Exact)
+        );
+        assert!(f64_exact.meets(0.0));
+        assert!(least_format(&checks, 0.001).is_some());
+    }
+
+    #[test]
+    fn footprint_table_is_read_per_target() {
+        let text = "## Peak stack against recursion depth (f32, 128², bytes)\n\n\
+                    | target | depth 1 | 2 | 3 | per level |\n|---|---:|---:|---:|---:|\n\
+                    | `thumbv6m-none-eabi` | 1,276 | 1,576 | 1,776 | 234 |\n\
+                    | `thumbv7em-none-eabihf` | 1,028 | 1,224 | 1,416 | 192 |\n";
+        let f = parse_footprint(text, "thumbv7em-none-eabihf").unwrap();
+        assert_eq!(f.per_level, 192);
+        assert_eq!(f.base, Some(1028 - 192));
+        assert_eq!(f.measured, [(1, 1028), (2, 1224), (3, 1416)]);
+        // A measured depth is quoted; another is extrapolated from the base.
+        assert!(
+            describe_stack(Some(&f), 3)
+                .starts_with("1416 bytes on thumbv7em-none-eabihf (measured")
+        );
+        assert!(describe_stack(Some(&f), 5).starts_with(&format!("{} bytes", 836 + 5 * 192)));
+        let m0 = parse_footprint(text, "thumbv6m-none-eabi").unwrap();
+        assert_eq!(m0.per_level, 234);
+        assert_eq!(parse_footprint(text, "riscv32imac-unknown-none-elf"), None);
+    }
+
+    #[test]
+    fn footprint_prose_is_read_when_there_is_no_table() {
+        let text = "The base is 1 208 bytes.\nEach level costs 296 bytes per level.\n";
+        let f = parse_footprint(text, "thumbv7em-none-eabihf").unwrap();
+        assert_eq!((f.per_level, f.base), (296, Some(1208)));
+        assert!(describe_stack(Some(&f), 3).starts_with("2096 bytes"));
+        assert_eq!(
+            parse_footprint("no figures here", "thumbv7em-none-eabihf"),
+            None
+        );
+        assert!(describe_stack(None, 3).starts_with("not measured"));
+    }
+}
