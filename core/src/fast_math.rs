@@ -249,7 +249,6 @@ impl<T: FastMath, const N: u32> Real for Fast<T, N> {
 
 #[cfg(test)]
 mod tests {
-    extern crate std;
     use super::*;
     use crate::{Q16_16, Q32_32};
 
@@ -264,8 +263,11 @@ mod tests {
             sqrt = sqrt.max(libm::fabs(got - want) / want);
             let c = Fast::<T, N>::from_f64;
             let u = Vec3::new(c(x), c(1.0), c(-0.5 * x)).unit();
-            let len =
-                libm::sqrt(u.x.to_f64().powi(2) + u.y.to_f64().powi(2) + u.z.to_f64().powi(2));
+            let len = libm::sqrt(
+                u.x.to_f64() * u.x.to_f64()
+                    + u.y.to_f64() * u.y.to_f64()
+                    + u.z.to_f64() * u.z.to_f64(),
+            );
             unit = unit.max(libm::fabs(len - 1.0));
             let a = -4.0 + f64::from(i) * 0.02;
             let (s, co) = Fast::<T, N>::from_f64(a).sin_cos();
@@ -273,22 +275,6 @@ mod tests {
             trig = trig.max(libm::fabs(co.to_f64() - libm::cos(a)));
         }
         (sqrt, unit, trig)
-    }
-
-    #[test]
-    #[ignore]
-    fn print_errors() {
-        std::println!("f32/0 {:?}", errors::<f32, 0>());
-        std::println!("f32/1 {:?}", errors::<f32, 1>());
-        std::println!("f32/2 {:?}", errors::<f32, 2>());
-        std::println!("f64/2 {:?}", errors::<f64, 2>());
-        std::println!("f64/3 {:?}", errors::<f64, 3>());
-        std::println!("q16/0 {:?}", errors::<Q16_16, 0>());
-        std::println!("q16/1 {:?}", errors::<Q16_16, 1>());
-        std::println!("q16/2 {:?}", errors::<Q16_16, 2>());
-        std::println!("q32/0 {:?}", errors::<Q32_32, 0>());
-        std::println!("q32/2 {:?}", errors::<Q32_32, 2>());
-        std::println!("q32/3 {:?}", errors::<Q32_32, 3>());
     }
 
     #[test]
