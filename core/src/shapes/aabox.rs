@@ -145,18 +145,7 @@ impl<R: Real> AaBox<R> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn v<R: Real>(x: f64, y: f64, z: f64) -> Vec3<R> {
-        Vec3::from_f64(Vec3::new(x, y, z))
-    }
-
-    fn ray<R: Real>(o: (f64, f64, f64), d: (f64, f64, f64)) -> Ray<R> {
-        Ray::new(v(o.0, o.1, o.2), v(d.0, d.1, d.2))
-    }
-
-    fn big<R: Real>() -> R {
-        R::from_f64(1e30)
-    }
+    use crate::shapes::test_support::{big, ray, v};
 
     /// [-1, 1] x [-2, 2] x [-3, 3].
     fn bx<R: Real>() -> AaBox<R> {

@@ -44,6 +44,27 @@ mod sphere;
 #[cfg(feature = "shape-triangle")]
 mod triangle;
 
+/// Small constructors the shapes' unit tests share.
+#[cfg(test)]
+mod test_support {
+    use crate::{Ray, Real, Vec3};
+
+    /// A vector in any format from `f64` components.
+    pub(super) fn v<R: Real>(x: f64, y: f64, z: f64) -> Vec3<R> {
+        Vec3::from_f64(Vec3::new(x, y, z))
+    }
+
+    /// A ray from origin and direction tuples.
+    pub(super) fn ray<R: Real>(o: (f64, f64, f64), d: (f64, f64, f64)) -> Ray<R> {
+        Ray::new(v(o.0, o.1, o.2), v(d.0, d.1, d.2))
+    }
+
+    /// A `t_max` beyond every test scene.
+    pub(super) fn big<R: Real>() -> R {
+        R::from_f64(1e30)
+    }
+}
+
 #[cfg(feature = "shape-box")]
 pub use aabox::AaBox;
 #[cfg(feature = "shape-cone")]

@@ -74,14 +74,7 @@ impl<R: Real> Plane<R> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn v<R: Real>(x: f64, y: f64, z: f64) -> Vec3<R> {
-        Vec3::from_f64(Vec3::new(x, y, z))
-    }
-
-    fn big<R: Real>() -> R {
-        R::from_f64(1e30)
-    }
+    use crate::shapes::test_support::{big, v};
 
     /// z = 1, normal (0, 0, 2) (deliberately not unit).
     fn floor<R: Real>() -> Plane<R> {

@@ -400,10 +400,7 @@ fn is_nonzero<R: Real>(x: R) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn v<R: Real>(x: f64, y: f64, z: f64) -> Vec3<R> {
-        Vec3::from_f64(Vec3::new(x, y, z))
-    }
+    use crate::shapes::test_support::v;
 
     fn down<R: Real>(x: f64, y: f64) -> Ray<R> {
         Ray::new(v(x, y, 2.), v(0., 0., -1.))

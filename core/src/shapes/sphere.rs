@@ -121,6 +121,7 @@ impl<R: Real> Sphere<R> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shapes::test_support::{big, ray, v};
 
     #[test]
     fn a_huge_sphere_does_not_shadow_itself() {
@@ -150,21 +151,9 @@ mod tests {
         assert_eq!(h.map(|h| h.t), Some(2.0));
     }
 
-    fn v<R: Real>(x: f64, y: f64, z: f64) -> Vec3<R> {
-        Vec3::from_f64(Vec3::new(x, y, z))
-    }
-
-    fn ray<R: Real>(o: (f64, f64, f64), d: (f64, f64, f64)) -> Ray<R> {
-        Ray::new(v(o.0, o.1, o.2), v(d.0, d.1, d.2))
-    }
-
     fn close<R: Real>(a: Vec3<R>, b: Vec3<R>, tol: f64) -> bool {
         let d = a - b;
         d.x.to_f64().abs() <= tol && d.y.to_f64().abs() <= tol && d.z.to_f64().abs() <= tol
-    }
-
-    fn big<R: Real>() -> R {
-        R::from_f64(1e30)
     }
 
     /// A unit sphere centred at (0, 0, 5).

@@ -247,10 +247,7 @@ fn is_nonzero<R: Real>(x: R) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn v<R: Real>(x: f64, y: f64, z: f64) -> Vec3<R> {
-        Vec3::from_f64(Vec3::new(x, y, z))
-    }
+    use crate::shapes::test_support::v;
 
     fn unit_tri<R: Real>() -> Triangle<R> {
         Triangle::flat([v(0., 0., 0.), v(1., 0., 0.), v(0., 1., 0.)])
