@@ -384,3 +384,79 @@ fn options_of_the_other_renderer_are_refused() {
     );
     assert!(!ppm.exists());
 }
+
+#[test]
+fn every_example_scene_bakes_to_a_generated_rust_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenes = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/scenes");
+    let mut baked = 0;
+    let mut names: Vec<PathBuf> = std::fs::read_dir(&scenes)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| matches!(p.extension().and_then(|e| e.to_str()), Some("toml" | "h")))
+        .collect();
+    names.sort();
+    for scene in &names {
+        let out_rs = dir.path().join("scene.rs");
+        let out = cardray(&[
+            "bake",
+            path_str(scene),
+            "-o",
+            path_str(&out_rs),
+            "--size",
+            "16",
+        ]);
+        assert!(out.status.success(), "{}: {}", scene.display(), stderr(&out));
+        let source = std::fs::read_to_string(&out_rs).unwrap();
+        assert!(
+            source.starts_with(cardray_host::bake::HEADER_LINE),
+            "{}",
+            scene.display()
+        );
+        assert!(source.contains("pub const WIDTH: u32 = 16;"), "{source}");
+        assert!(source.contains("pub fn renderer() -> Result<BakedRenderer"));
+        let lecture = source.contains("cardray::WorldRenderer::new(&WORLD, &SETTINGS)");
+        let minray = source.contains("cardray::Renderer::with_focal_length(&SCENE");
+        assert!(lecture != minray, "{}: one renderer", scene.display());
+        baked += 1;
+    }
+    assert!(baked >= 9, "{baked} scenes");
+}
+
+#[test]
+fn bake_takes_every_format_and_refuses_what_does_not_apply() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_rs = dir.path().join("scene.rs");
+    let rs = path_str(&out_rs).to_owned();
+    let primitives = example("primitives.toml");
+    for (scene, args, ty) in [
+        (minray_h(), vec!["--real", "q16.16"], "cardray::Q16_16"),
+        (minray_h(), vec!["--real", "q32.32", "--math", "fast"], "cardray::Fast<cardray::Q32_32>"),
+        (primitives.clone(), vec!["--real", "f32", "--samples", "2"], "f32"),
+        (primitives.clone(), vec!["--real", "q16.16", "--sampling", "centre"], "cardray::Q16_16"),
+    ] {
+        let mut all = vec!["bake", scene.as_str(), "-o", rs.as_str(), "--size", "8"];
+        all.extend(args.iter().copied());
+        let out = cardray(&all);
+        assert!(out.status.success(), "{all:?}: {}", stderr(&out));
+        let source = std::fs::read_to_string(&out_rs).unwrap();
+        assert!(source.contains(&format!("pub type BakedReal = {ty};")), "{all:?}");
+    }
+    let source = std::fs::read_to_string(&out_rs).unwrap();
+    assert!(source.contains("cardray::Sampling::Centre"), "{source}");
+    assert!(source.contains("cardray::Q16_16::from_bits("));
+
+    std::fs::remove_file(&out_rs).unwrap();
+    for (scene, args, says) in [
+        (minray_h(), vec!["--samples", "2"], "lecture"),
+        (primitives.clone(), vec!["--minray-variant", "card"], "minray scenes only"),
+        (primitives.clone(), vec!["--sampling", "centre", "--samples", "2"], "centre sampling"),
+    ] {
+        let mut all = vec!["bake", scene.as_str(), "-o", rs.as_str()];
+        all.extend(args.iter().copied());
+        let out = cardray(&all);
+        assert_eq!(out.status.code(), Some(1), "{all:?}");
+        assert!(stderr(&out).contains(says), "{all:?}: {}", stderr(&out));
+        assert!(!out_rs.exists());
+    }
+}

@@ -131,6 +131,31 @@ impl<R: Real> Transform<R> {
     }
 }
 
+impl<R> Transform<R> {
+    /// A transform from all three of its parts, as [`Transform::try_from_rows`] or
+    /// [`Transform::from_f64`] computed them: the local-to-world map, its inverse and the
+    /// normal matrix (the inverse's transpose, by rows). Nothing is checked or computed, so
+    /// it is a `const fn` in every number format: `cardray bake` writes a scene's
+    /// transforms this way, with the numbers the host renders with, for firmware statics.
+    /// Parts that do not belong together give wrong pictures, not errors.
+    pub const fn from_parts(
+        to_world: Affine<R>,
+        to_local: Affine<R>,
+        normal_rows: [Vec3<R>; 3],
+    ) -> Self {
+        Self {
+            to_world,
+            to_local,
+            normal_rows,
+        }
+    }
+
+    /// The normal matrix `((T_3x3)^-1)^T`, by rows.
+    pub const fn normal_rows(&self) -> &[Vec3<R>; 3] {
+        &self.normal_rows
+    }
+}
+
 macro_rules! const_constructors {
     ($r:ty) => {
         impl Transform<$r> {
@@ -330,5 +355,19 @@ mod tests {
         let t32 = Transform::<f32>::from_f64(&t64);
         let p = t32.to_local().apply_point(Vec3::new(1.0, 2.0, 0.5));
         assert_eq!(p, Vec3::new(1.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn from_parts_rebuilds_a_transform_from_its_accessors() {
+        let t = Transform::<f32>::from_f64(
+            &Transform::<f64>::try_from_rows([
+                [0.0, -2.0, 0.0, 1.0],
+                [2.0, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 2.0, 0.5],
+            ])
+            .unwrap(),
+        );
+        let again = Transform::from_parts(*t.to_world(), *t.to_local(), *t.normal_rows());
+        assert_eq!(again, t);
     }
 }

@@ -6,18 +6,24 @@
 //! |---|---|---|
 //! | `CARDRAY_SCENE` | scene file (`.h` or `.toml`); relative paths are from the repository root | `examples/scenes/minray.h` |
 //! | `CARDRAY_SIZE` | picture side N (N x N) | the scene's `SIZE` |
+//! | `CARDRAY_HEIGHT` | picture height (then `CARDRAY_SIZE` is the width) | as `CARDRAY_SIZE` |
 //! | `CARDRAY_DEPTH` | recursion depth | the scene's `DEPTH` |
-//! | `CARDRAY_REAL` | `f32` or `f64` | `f32` |
-//! | `CARDRAY_VARIANT` | `card` or `listing` | the scene's, else `listing` |
+//! | `CARDRAY_REAL` | `f32`, `f64`, `q16.16` or `q32.32` | `f32` |
+//! | `CARDRAY_MATH` | `exact` or `fast` (needs the firmware's `fast-math` feature) | `exact` |
+//! | `CARDRAY_VARIANT` | minray scenes: `card` or `listing` | the scene's, else `listing` |
+//! | `CARDRAY_SAMPLING` | lecture scenes: `centre`, `regular`, `jittered` or `adaptive` | the scene's |
+//! | `CARDRAY_SAMPLES` | lecture scenes: rays per axis (regular, jittered) | the scene's |
+//! | `CARDRAY_SEED` | lecture scenes: the random seed | the scene's |
 //!
 //! The bake is `cardray_host::bake`, called as a library: the same code as `cardray bake`,
-//! and the same scene reader and conversions as `cardray render`.
+//! and the same scene reader and conversions as `cardray render`. The scene may be a minray
+//! scene or a lecture (`model = "phong"`) scene; the baked `renderer()` picks the renderer.
 
 use std::env;
 use std::path::{Path, PathBuf};
 
 use cardray::MinrayVariant;
-use cardray_host::bake::{BakeOptions, BakeReal, bake};
+use cardray_host::bake::{BakeChoices, BakeMath, BakeReal, SamplingChoice, bake_scene};
 
 /// The QEMU board each target runs on, and its memory map in `memory/`.
 fn board(target: &str) -> Option<&'static str> {
@@ -42,7 +48,11 @@ fn var(name: &str) -> Option<String> {
     env::var(name).ok().filter(|v| !v.is_empty())
 }
 
-fn number(name: &str) -> Result<Option<u32>, String> {
+/// The variable `name` parsed, if set.
+fn parsed<T: std::str::FromStr>(name: &str) -> Result<Option<T>, String>
+where
+    T::Err: std::fmt::Display,
+{
     var(name)
         .map(|v| v.parse().map_err(|e| format!("{name}={v}: {e}")))
         .transpose()
@@ -90,12 +100,15 @@ fn run() -> Result<(), String> {
         root.join(&scene)
     };
     println!("cargo:rerun-if-changed={}", scene_path.display());
-    let real = match var("CARDRAY_REAL") {
-        Some(r) => r
-            .parse::<BakeReal>()
-            .map_err(|e| format!("CARDRAY_REAL: {e}"))?,
-        None => BakeReal::F32,
-    };
+    let math = parsed::<BakeMath>("CARDRAY_MATH")?.unwrap_or_default();
+    // Cargo sets CARGO_FEATURE_<NAME> for the features this build enables.
+    if math == BakeMath::Fast && env::var_os("CARGO_FEATURE_FAST_MATH").is_none() {
+        return Err(
+            "CARDRAY_MATH=fast needs the firmware's `fast-math` feature (the core's \
+                    `Fast<T>`): build with `--features fast-math`, as qemu.sh does for MATH=fast"
+                .to_owned(),
+        );
+    }
     let variant = match var("CARDRAY_VARIANT").as_deref() {
         None => None,
         Some("card") => Some(MinrayVariant::Card),
@@ -106,15 +119,19 @@ fn run() -> Result<(), String> {
             ));
         }
     };
-    let file = cardray_host::scene_file::load(&scene_path).map_err(|e| e.to_string())?;
-    let options = BakeOptions::with_overrides(
-        &file,
-        real,
-        number("CARDRAY_SIZE")?,
-        number("CARDRAY_DEPTH")?,
+    let choices = BakeChoices {
+        real: parsed::<BakeReal>("CARDRAY_REAL")?.unwrap_or_default(),
+        math,
+        size: parsed("CARDRAY_SIZE")?,
+        height: parsed("CARDRAY_HEIGHT")?,
+        depth: parsed("CARDRAY_DEPTH")?,
         variant,
-    );
-    let source = bake(&file, &options).map_err(|e| e.to_string())?;
+        sampling: parsed::<SamplingChoice>("CARDRAY_SAMPLING")?,
+        samples: parsed("CARDRAY_SAMPLES")?,
+        seed: parsed("CARDRAY_SEED")?,
+    };
+    let file = cardray_host::scene_file::load_any(&scene_path).map_err(|e| e.to_string())?;
+    let source = bake_scene(&file, &choices)?;
     std::fs::write(out.join("scene.rs"), source).map_err(|e| e.to_string())?;
     let name = scene_path
         .file_name()

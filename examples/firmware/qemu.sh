@@ -10,9 +10,15 @@
 # SCENE   a name in examples/scenes (`minray` finds minray.h, else minray.toml) or a path
 # SIZE    picture side in pixels (default 128)
 #
-# Environment: REAL (f32, default, or f64), DEPTH (default: the scene's), VARIANT (card or
-# listing; default: the scene's, else listing), FEATURES (cargo features of the firmware:
-# panic-never, libm-sqrt), PROFILE (release, the default, for speed, or small, opt-level s),
+# SCENE may be a minray scene (.h, or .toml without model) or a lecture scene (model = "phong").
+#
+# Environment: REAL (number format: f32, the default, f64, q16.16 or q32.32), MATH (exact, the
+# default, or fast: cardray::Fast<T>, which turns on the firmware's fast-math feature),
+# HEIGHT (picture height; SIZE is then the width), DEPTH (default: the scene's), VARIANT
+# (minray scenes: card or listing; default: the scene's, else listing), SAMPLING, SAMPLES
+# and SEED (lecture scenes: centre, regular, jittered or adaptive; rays per axis; random
+# seed; default: the scene's), FEATURES (more cargo features of the firmware: panic-never,
+# libm-sqrt), PROFILE (release, the default, for speed, or small, opt-level s),
 # TIMEOUT (seconds for the QEMU run, default 600), QUIET=1 (no build output), HOST_PROFILE
 # (cargo profile of the host `cardray` it compares with; default dev, which `cargo test`
 # has already built: floating-point results do not depend on the optimisation level).
@@ -26,7 +32,8 @@ usage() {
 }
 [[ $# -ge 2 && $# -le 3 ]] || usage
 target=$1 scene=$2 size=${3:-128}
-real=${REAL:-f32} depth=${DEPTH:-} variant=${VARIANT:-} features=${FEATURES:-}
+real=${REAL:-f32} math=${MATH:-exact} depth=${DEPTH:-} variant=${VARIANT:-} features=${FEATURES:-}
+sampling=${SAMPLING:-} samples=${SAMPLES:-} seed=${SEED:-} height=${HEIGHT:-}
 timeout_s=${TIMEOUT:-600} profile=${PROFILE:-release}
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -38,8 +45,17 @@ case $target in
   thumbv6m-none-eabi | thumbv7m-none-eabi | thumbv7em-none-eabihf | riscv32imac-unknown-none-elf) ;;
   *) echo "qemu.sh: unknown target $target" >&2; usage ;;
 esac
-case $real in f32 | f64) ;; *) echo "qemu.sh: REAL must be f32 or f64" >&2; exit 2 ;; esac
+case $real in f32 | f64 | q16.16 | q32.32) ;;
+  *) echo "qemu.sh: REAL must be f32, f64, q16.16 or q32.32" >&2; exit 2 ;;
+esac
+case $math in
+  exact) ;;
+  fast) features=${features:+$features,}fast-math ;;
+  *) echo "qemu.sh: MATH must be exact or fast" >&2; exit 2 ;;
+esac
 [[ $size =~ ^[1-9][0-9]*$ ]] || { echo "qemu.sh: SIZE must be a positive number" >&2; exit 2; }
+[[ -z $height || $height =~ ^[1-9][0-9]*$ ]] ||
+  { echo "qemu.sh: HEIGHT must be a positive number" >&2; exit 2; }
 
 # The scene file: a path, or a name in examples/scenes.
 if [[ -f $scene ]]; then
@@ -69,8 +85,10 @@ quiet=()
 feature_args=()
 [[ -n $features ]] && feature_args=(--features "$features")
 
-export CARDRAY_SCENE=$scene_path CARDRAY_SIZE=$size CARDRAY_REAL=$real
+export CARDRAY_SCENE=$scene_path CARDRAY_SIZE=$size CARDRAY_HEIGHT=$height
+export CARDRAY_REAL=$real CARDRAY_MATH=$math
 export CARDRAY_DEPTH=$depth CARDRAY_VARIANT=$variant
+export CARDRAY_SAMPLING=$sampling CARDRAY_SAMPLES=$samples CARDRAY_SEED=$seed
 
 # Build, then run through the runner of .cargo/config.toml (the one place the QEMU command
 # lines live); the build is done by then, so `cargo run` only starts QEMU.
@@ -93,7 +111,8 @@ fi
 
 # The firmware's own figures, then the image's sizes. Flash holds the code, the constants
 # and the initial values of .data; RAM holds .data and .bss (the stack is measured apart).
-echo "size: $size"
+echo "size: $size${height:+ x $height}"
+echo "math: $math"
 echo "profile: $profile"
 grep -E "^[a-z_]+: " "$log"
 size_tool=$(command -v llvm-size || command -v rust-size || true)
@@ -109,9 +128,17 @@ fi
 echo "ppm: ${ppm#"$root"/}"
 
 # The same picture from the host.
-render_args=(render "$scene_path" -o "$host_ppm" --size "$size" --real "$real" --quiet)
+render_args=(render "$scene_path" -o "$host_ppm" --real "$real" --math "$math" --quiet)
+if [[ -n $height ]]; then
+  render_args+=(--width "$size" --height "$height")
+else
+  render_args+=(--size "$size")
+fi
 [[ -n $depth ]] && render_args+=(--depth "$depth")
 [[ -n $variant ]] && render_args+=(--minray-variant "$variant")
+[[ -n $sampling ]] && render_args+=(--sampling "$sampling")
+[[ -n $samples ]] && render_args+=(--samples "$samples")
+[[ -n $seed ]] && render_args+=(--seed "$seed")
 host_profile=()
 [[ ${HOST_PROFILE:-dev} != dev ]] && host_profile=(--profile "$HOST_PROFILE")
 (cd "$root" && cargo run "${quiet[@]}" "${host_profile[@]}" -p cardray-host -- "${render_args[@]}")

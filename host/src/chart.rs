@@ -51,7 +51,8 @@ pub struct ChartArgs {
           value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub repeats: u32,
     /// Also count instructions per pixel on the emulated Cortex-M0 and M4F
-    /// (`examples/firmware/qemu.sh`; minray scenes).
+    /// (`examples/firmware/qemu.sh`, every format and maths it builds; minray and lecture
+    /// scenes).
     #[arg(long)]
     pub qemu: bool,
     /// minray's constant set. Default: the scene's choice, else listing.
@@ -742,15 +743,20 @@ impl Firmware {
             .map(|c| (c, fast))
     }
 
+    /// Whether the script's firmware bakes lecture (`phong`) scenes too.
+    pub fn renders_lecture_scenes(&self) -> bool {
+        self.text.contains("phong")
+    }
+
     /// Runs the firmware for `target`; the instructions per pixel it reports, or why not.
-    fn instructions_per_pixel(
-        &self,
-        target: &str,
-        scene: &Path,
-        (size, depth): (u32, u32),
-        variant: MinrayVariant,
-        (format, maths): (Format, Maths),
-    ) -> Result<f64, String> {
+    fn instructions_per_pixel(&self, target: &str, run: &FirmwareRun<'_>) -> Result<f64, String> {
+        let FirmwareRun {
+            scene,
+            size: (width, height),
+            config,
+            variant,
+        } = *run;
+        let (format, maths) = (config.format, config.maths);
         let (real, fast) = self
             .real_arg(format, maths)
             .ok_or_else(|| format!("the firmware is not built for {} {}", format, maths.name()))?;
@@ -759,20 +765,29 @@ impl Firmware {
             .arg(&self.script)
             .arg(target)
             .arg(scene)
-            .arg(size.to_string())
+            .arg(width.to_string())
             .current_dir(&self.root)
             .env("REAL", real)
-            .env("DEPTH", depth.to_string())
-            .env(
-                "VARIANT",
-                match variant {
-                    MinrayVariant::Card => "card",
-                    MinrayVariant::Listing => "listing",
-                },
-            )
-            .env("QUIET", "1")
-            // The script finds the firmware's image in its own target directory.
-            .env_remove("CARGO_TARGET_DIR");
+            .env("HEIGHT", height.to_string())
+            .env("DEPTH", config.depth.to_string())
+            .env("QUIET", "1");
+        match variant {
+            Some(v) => {
+                command.env("VARIANT", v.name());
+            }
+            None => {
+                let (sampling, samples) = match config.sampling {
+                    Sampling::Centre => ("centre", None),
+                    Sampling::Regular { n } => ("regular", Some(n)),
+                    Sampling::Jittered { n } => ("jittered", Some(n)),
+                    Sampling::Adaptive { .. } => ("adaptive", None),
+                };
+                command.env("SAMPLING", sampling);
+                if let Some(n) = samples {
+                    command.env("SAMPLES", n.to_string());
+                }
+            }
+        }
         if fast {
             command.env("MATH", "fast");
         }
@@ -801,6 +816,16 @@ impl Firmware {
             .and_then(|v| v.parse().ok())
             .ok_or_else(|| format!("{QEMU_SCRIPT} printed no instructions_per_pixel"))
     }
+}
+
+/// One firmware run: the scene, the picture size and the configuration.
+#[derive(Clone, Copy, Debug)]
+struct FirmwareRun<'a> {
+    scene: &'a Path,
+    size: (u32, u32),
+    config: &'a Config,
+    /// The constant set, for minray scenes (`None`: a lecture scene).
+    variant: Option<MinrayVariant>,
 }
 
 /// Writes `bytes` to a temporary file beside `path` and renames it into place, so a failed
@@ -874,13 +899,13 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
     };
     let firmware = if args.qemu {
         match (&any, Firmware::find()) {
-            (AnyScene::World(_), _) => {
-                say("--qemu: the firmware renders minray scenes only; M0 and M4F left empty");
-                Err("the firmware renders minray scenes only".to_owned())
-            }
             (_, Err(why)) => {
                 say(&format!("--qemu: {why}; M0 and M4F left empty"));
                 Err(why)
+            }
+            (AnyScene::World(_), Ok(f)) if !f.renders_lecture_scenes() => {
+                say("--qemu: the firmware renders minray scenes only; M0 and M4F left empty");
+                Err("the firmware renders minray scenes only".to_owned())
             }
             (_, Ok(f)) => Ok(f),
         }
@@ -927,13 +952,13 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
         if let (Some(_), Ok(fw)) = (row.error, &firmware) {
             for (slot, cost) in [(1, Cost::M0), (2, Cost::M4F)] {
                 let target = cost.target().expect("a firmware target");
-                match fw.instructions_per_pixel(
-                    target,
-                    &args.scene,
-                    (size.0, config.depth),
-                    variant.unwrap_or_default(),
-                    (config.format, config.maths),
-                ) {
+                let run = FirmwareRun {
+                    scene: &args.scene,
+                    size,
+                    config,
+                    variant,
+                };
+                match fw.instructions_per_pixel(target, &run) {
                     Ok(ipp) => {
                         say(&format!("{label}: {target}: {ipp:.1} instructions/pixel"));
                         row.cost[slot] = Some(ipp);

@@ -37,7 +37,8 @@ enum Command {
 
 #[derive(Debug, Args)]
 struct BakeArgs {
-    /// The scene: a minray contest header (`.h`) or a TOML scene (`.toml`).
+    /// The scene: a minray contest header (`.h`) or a TOML scene (`.toml`, minray's or the
+    /// lecture renderer's).
     scene: PathBuf,
     /// The Rust file to write.
     #[arg(short, long)]
@@ -45,17 +46,31 @@ struct BakeArgs {
     /// Number format of the statics.
     #[arg(long, value_enum, default_value_t = RealArg::F32)]
     real: RealArg,
-    /// Square picture of N x N pixels (overrides the scene's SIZE).
+    /// Square roots and trigonometry: `exact` or `fast` (`cardray::Fast<T>`; the firmware
+    /// then needs the core's `fast-math` feature).
+    #[arg(long, value_enum, default_value_t = MathArg::Exact)]
+    math: MathArg,
+    /// Square picture of N x N pixels (overrides the scene's size).
     #[arg(long, value_name = "N",
           value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE)))]
     size: Option<u32>,
-    /// Recursion depth (overrides the scene's DEPTH).
+    /// Recursion depth (overrides the scene's depth).
     #[arg(long, value_name = "D",
           value_parser = clap::value_parser!(u32).range(0..=i64::from(MAX_DEPTH)))]
     depth: Option<u32>,
-    /// minray's constant set. Default: the scene's choice, else listing.
+    /// minray scenes: the constant set. Default: the scene's choice, else listing.
     #[arg(long, value_enum)]
     minray_variant: Option<VariantArg>,
+    /// Lecture scenes: where a pixel's camera rays go (overrides `[render] sampling`).
+    #[arg(long, value_enum)]
+    sampling: Option<SamplingArg>,
+    /// Lecture scenes: rays per axis for regular and jittered sampling.
+    #[arg(long, value_name = "N",
+          value_parser = clap::value_parser!(u32).range(1..=i64::from(cardray::MAX_SAMPLES_PER_AXIS)))]
+    samples: Option<u32>,
+    /// Lecture scenes: the random seed of jitter, lens and area-light samples.
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
 }
 
 #[derive(Debug, Args)]
@@ -199,31 +214,41 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
-        Command::Bake(args) => {
-            let real = match args.real {
-                RealArg::F64 => cardray_host::bake::BakeReal::F64,
-                RealArg::F32 => cardray_host::bake::BakeReal::F32,
-                RealArg::Q32 | RealArg::Q16 => {
-                    eprintln!(
-                        "cardray: bake writes f32 or f64 scenes (fixed point: convert in firmware with Sphere::from_f64)"
-                    );
-                    return ExitCode::from(2);
-                }
-            };
-            let variant = args.minray_variant.map(|v| match v {
-                VariantArg::Card => MinrayVariant::Card,
-                VariantArg::Listing => MinrayVariant::Listing,
-            });
-            let (scene, out) = (&args.scene, &args.output);
-            match cardray_host::bake::bake_file(scene, out, real, args.size, args.depth, variant) {
-                Ok(_) => ExitCode::SUCCESS,
-                Err(message) => {
-                    eprintln!("cardray: {message}");
-                    ExitCode::FAILURE
-                }
-            }
-        }
+        Command::Bake(args) => report(bake_command(&args)),
     }
+}
+
+/// `cardray bake`: the command line's choices to the bake.
+fn bake_command(args: &BakeArgs) -> Result<(), String> {
+    use cardray_host::bake::{BakeChoices, BakeMath, BakeReal, SamplingChoice};
+    let choices = BakeChoices {
+        real: match args.real {
+            RealArg::F64 => BakeReal::F64,
+            RealArg::F32 => BakeReal::F32,
+            RealArg::Q32 => BakeReal::Q32_32,
+            RealArg::Q16 => BakeReal::Q16_16,
+        },
+        math: match args.math {
+            MathArg::Exact => BakeMath::Exact,
+            MathArg::Fast => BakeMath::Fast,
+        },
+        size: args.size,
+        height: None,
+        depth: args.depth,
+        variant: args.minray_variant.map(|v| match v {
+            VariantArg::Card => MinrayVariant::Card,
+            VariantArg::Listing => MinrayVariant::Listing,
+        }),
+        sampling: args.sampling.map(|s| match s {
+            SamplingArg::Centre => SamplingChoice::Centre,
+            SamplingArg::Regular => SamplingChoice::Regular,
+            SamplingArg::Jittered => SamplingChoice::Jittered,
+            SamplingArg::Adaptive => SamplingChoice::Adaptive,
+        }),
+        samples: args.samples,
+        seed: args.seed,
+    };
+    cardray_host::bake::bake_file(&args.scene, &args.output, &choices)
 }
 
 /// Exit status 0, or the message on standard error and status 1.

@@ -15,14 +15,21 @@ pub(crate) fn exit(code: i32) -> ! {
     semihosting::process::exit(code)
 }
 
-/// The square root the renderer uses on this target for a number format of `bytes` bytes
-/// (the same choice as `cardray-core`'s `real.rs`).
-pub(crate) const fn sqrt_name(bytes: usize) -> &'static str {
-    if cfg!(all(
+/// The square root the renderer uses on this target for the number format named `real`
+/// (`Real::NAME`; the same choice as `cardray-core`'s `real.rs`, `fixed.rs` and
+/// `fast_math.rs`).
+pub(crate) fn sqrt_name(real: &str) -> &'static str {
+    if real.starts_with("fast") {
+        // micromath's first guess, then three Newton steps, in the format's arithmetic.
+        "fast"
+    } else if real.starts_with('Q') {
+        // The fixed-point formats' own correctly rounded integer square root.
+        "integer"
+    } else if cfg!(all(
         target_arch = "arm",
         target_abi = "eabihf",
         not(feature = "libm-sqrt")
-    )) && bytes == 4
+    )) && real == "f32"
     {
         "vsqrt.f32"
     } else {

@@ -2,7 +2,10 @@
 //! semihosting.
 //!
 //! - The scene is `static` data baked at build time (`build.rs`, `cardray_host::bake`) from
-//!   the scene file named by `CARDRAY_SCENE`.
+//!   the scene file named by `CARDRAY_SCENE`: a minray scene or a lecture (`phong`) scene,
+//!   in the number format and maths of `CARDRAY_REAL` and `CARDRAY_MATH`. The bake also
+//!   writes `renderer()`, which makes the scene's renderer (minray's `Renderer` or the
+//!   lecture's `WorldRenderer`), so this file does not depend on which kind it is.
 //! - The picture leaves row by row on the semihosting stdout (QEMU's standard output): the
 //!   P6 header, then each row as soon as it is finished. The only pixel memory is one row.
 //! - Figures go to the semihosting stderr as `key: value` lines: the cost in instructions
@@ -21,14 +24,15 @@ mod board;
 mod console;
 mod stack;
 
-use cardray::{Real, Renderer, Rgb8, ScanlineSink};
+use cardray::{Real, Rgb8, ScanlineSink, render_rows};
 
 mod scene {
-    #![allow(missing_docs)]
+    // The bake writes every constant a firmware might want; this one uses a few.
+    #![allow(missing_docs, dead_code)]
     include!(concat!(env!("OUT_DIR"), "/scene.rs"));
 }
 
-use scene::{BakedReal, FOCAL_LENGTH, HEIGHT, SCENE, SETTINGS, WIDTH};
+use scene::{BakedReal, HEIGHT, REPORT, WIDTH};
 
 /// The exit status for a failure the firmware detected itself.
 const EXIT_FAILURE: i32 = 1;
@@ -43,8 +47,8 @@ fn run() -> ! {
     let painted = stack::paint();
     let clock = board::Clock::start();
 
-    // The focal length was computed at build time: no f64 `tan` in the firmware.
-    let renderer = match Renderer::with_focal_length(&SCENE, &SETTINGS, FOCAL_LENGTH) {
+    // For minray scenes the focal length was computed at build time: no f64 `tan`.
+    let renderer = match scene::renderer() {
         Ok(renderer) => renderer,
         Err(_) => fail(b"the baked scene or its settings were refused"),
     };
@@ -65,9 +69,10 @@ fn run() -> ! {
     let started = clock.instructions();
     let mut row = [Rgb8::new(0, 0, 0); WIDTH as usize];
     let mut sink = PpmRows { out };
-    if renderer.render(&mut row, &mut sink).is_err() {
-        fail(b"rendering or writing a row failed");
-    }
+    let stats = match render_rows(&renderer, &mut row, &mut sink) {
+        Ok(stats) => stats,
+        Err(_) => fail(b"rendering or writing a row failed"),
+    };
     let instructions = clock.instructions().saturating_sub(started);
     let stack_bytes = stack::peak(painted);
 
@@ -79,11 +84,12 @@ fn run() -> ! {
     report.text("real", BakedReal::NAME.as_bytes());
     report.number("width", u64::from(WIDTH));
     report.number("height", u64::from(HEIGHT));
-    report.number("depth", u64::from(SETTINGS.depth));
-    report.text("variant", SETTINGS.variant.name().as_bytes());
-    report.text("hit_strategy", SETTINGS.hit_strategy.name().as_bytes());
-    report.text("sqrt", board::sqrt_name(size_of::<BakedReal>()).as_bytes());
+    for (key, value) in REPORT {
+        report.text(key, value.as_bytes());
+    }
+    report.text("sqrt", board::sqrt_name(BakedReal::NAME).as_bytes());
     report.number("pixels", pixels);
+    report.number("camera_rays", stats.samples);
     report.number("instructions", instructions);
     report.tenths("instructions_per_pixel", instructions, pixels);
     report.number("stack_bytes", stack_bytes as u64);

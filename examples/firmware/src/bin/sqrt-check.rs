@@ -94,7 +94,7 @@ fn run() -> ! {
 
     let mut report = console::Report::open();
     report.text("target", env!("CARDRAY_TARGET").as_bytes());
-    report.text("sqrt", board::sqrt_name(4).as_bytes());
+    report.text("sqrt", board::sqrt_name("f32").as_bytes());
     report.number("inputs", check.checked);
     report.number("mismatches", check.mismatches);
     report.text(

@@ -1,0 +1,535 @@
+//! `cardray bake` for lecture scenes (`model = "phong"`): the [`cardray::World`] as statics.
+//!
+//! The scene is converted with [`WorldFile::data`], exactly as `cardray render` converts it
+//! (transforms inverted in `f64`, then every number rounded once to the format), checked
+//! with [`WorldRenderer::new`], and written as:
+//!
+//! ```text
+//! pub static MATERIALS: [cardray::PhongMaterial<BakedReal>; 8] = [cardray::PhongMaterial { ... }, ...];
+//! pub static LIGHTS: [cardray::Light<BakedReal>; 2] = [cardray::Light::Point { ... }, ...];
+//! pub static VERTICES_0: [cardray::Vec3<BakedReal>; 6] = [...];    // one per polygon
+//! pub static OBJECTS: [cardray::Object<'static, BakedReal>; 8] = [
+//!     cardray::Object {
+//!         shape: cardray::shapes::Shape::Cylinder(cardray::shapes::Cylinder::new(...)),
+//!         transform: Some(cardray::Transform::from_parts(...)),
+//!         material: 7,
+//!     },
+//!     ...
+//! ];
+//! pub static WORLD: cardray::World<'static, BakedReal> = cardray::World::new(&OBJECTS, ...);
+//! pub const SETTINGS: cardray::WorldSettings = ...;
+//! ```
+
+use std::fmt::Write as _;
+
+use cardray::shapes::{Extent, FillRule};
+use cardray::{
+    Affine, Camera, Light, MAX_DEPTH, Sampling, Transform, Vec3, WorldRenderer, WorldSettings,
+};
+
+use super::{
+    BakeChoices, BakeLiteral, BakeMath, BakeReal, InBakeReal, format_arguments, vec_literal,
+    with_bake_real, write_preamble, write_report,
+};
+use crate::scene_file::{
+    DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, SceneFileError, ShapeSpec, WorldFile,
+};
+
+/// Where a pixel's camera rays go (`--sampling`, `CARDRAY_SAMPLING`); the numbers come from
+/// the scene file or `--samples`, as for `cardray render`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SamplingChoice {
+    /// One ray through the pixel centre.
+    Centre,
+    /// N x N rays on a regular grid.
+    Regular,
+    /// N x N rays, each at a random place in its cell.
+    Jittered,
+    /// Corners first, subdivided where they differ.
+    Adaptive,
+}
+
+impl SamplingChoice {
+    /// The command line's name.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Centre => "centre",
+            Self::Regular => "regular",
+            Self::Jittered => "jittered",
+            Self::Adaptive => "adaptive",
+        }
+    }
+}
+
+impl std::str::FromStr for SamplingChoice {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        [Self::Centre, Self::Regular, Self::Jittered, Self::Adaptive]
+            .into_iter()
+            .find(|c| c.name() == s)
+            .ok_or_else(|| {
+                format!("unknown sampling `{s}`: known are centre, regular, jittered and adaptive")
+            })
+    }
+}
+
+/// What to bake a lecture scene as.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldBakeOptions {
+    /// The number format of the statics.
+    pub real: BakeReal,
+    /// Exact or fast maths.
+    pub math: BakeMath,
+    /// Picture size, depth, sampling and seed.
+    pub settings: WorldSettings,
+}
+
+impl WorldBakeOptions {
+    /// The file's settings with `choices` applied, by `cardray render`'s rules: `--size`
+    /// makes the picture square, `--samples` applies to regular and jittered sampling only
+    /// and `--sampling` keeps the file's numbers where they apply.
+    pub fn with_overrides(file: &WorldFile, choices: &BakeChoices) -> Result<Self, String> {
+        let mut s = file.settings;
+        if let Some(n) = choices.size {
+            (s.width, s.height) = (n, n);
+        }
+        if let Some(h) = choices.height {
+            s.height = h;
+        }
+        if let Some(d) = choices.depth {
+            s.depth = d;
+        }
+        if let Some(seed) = choices.seed {
+            s.seed = seed;
+        }
+        s.sampling = sampling(file.settings.sampling, choices.sampling, choices.samples)?;
+        Ok(Self {
+            real: choices.real,
+            math: choices.math,
+            settings: s,
+        })
+    }
+}
+
+/// The file's sampling with the sampling kind and samples per axis chosen.
+fn sampling(
+    file: Sampling,
+    kind: Option<SamplingChoice>,
+    samples: Option<u32>,
+) -> Result<Sampling, String> {
+    let file_kind = match file {
+        Sampling::Centre => SamplingChoice::Centre,
+        Sampling::Regular { .. } => SamplingChoice::Regular,
+        Sampling::Jittered { .. } => SamplingChoice::Jittered,
+        Sampling::Adaptive { .. } => SamplingChoice::Adaptive,
+    };
+    let chosen = kind.unwrap_or(file_kind);
+    let file_n = match file {
+        Sampling::Regular { n } | Sampling::Jittered { n } => Some(n),
+        _ => None,
+    };
+    let n = samples.or(file_n).unwrap_or(DEFAULT_SAMPLES);
+    if samples.is_some() && !matches!(chosen, SamplingChoice::Regular | SamplingChoice::Jittered) {
+        let hint = if kind.is_some() {
+            ""
+        } else {
+            " (the scene's; choose another with --sampling)"
+        };
+        return Err(format!(
+            "samples apply to regular and jittered sampling, not to {} sampling{hint}",
+            chosen.name()
+        ));
+    }
+    Ok(match chosen {
+        SamplingChoice::Centre => Sampling::Centre,
+        SamplingChoice::Regular => Sampling::Regular { n },
+        SamplingChoice::Jittered => Sampling::Jittered { n },
+        SamplingChoice::Adaptive => match file {
+            Sampling::Adaptive { .. } => file,
+            _ => Sampling::Adaptive {
+                threshold: DEFAULT_THRESHOLD,
+                max_depth: DEFAULT_MAX_DEPTH,
+            },
+        },
+    })
+}
+
+/// `jittered 4x4`, for the report and the file's comment.
+fn sampling_words(s: Sampling) -> String {
+    match s {
+        Sampling::Centre => "centre".to_owned(),
+        Sampling::Regular { n } => format!("regular {n}x{n}"),
+        Sampling::Jittered { n } => format!("jittered {n}x{n}"),
+        Sampling::Adaptive {
+            threshold,
+            max_depth,
+        } => format!("adaptive threshold {threshold} max_depth {max_depth}"),
+    }
+}
+
+/// The lecture scene of `file` as Rust source, with the settings of `options`.
+///
+/// The world converted to `options.real` is checked with these settings as
+/// [`WorldRenderer::new`] checks it (a scene beyond a fixed-point format's range, say, is
+/// refused with the object's line), so a baked file always renders.
+pub fn bake_world(file: &WorldFile, options: &WorldBakeOptions) -> Result<String, SceneFileError> {
+    if options.settings.depth > MAX_DEPTH {
+        // WorldRenderer::new refuses it too; this names the limit before any conversion.
+        return Err(file.locate(&cardray::SceneError::DepthTooLarge {
+            depth: options.settings.depth,
+            max: MAX_DEPTH,
+        }));
+    }
+    with_bake_real(options.real, options.math, WorldJob { file, options })
+}
+
+struct WorldJob<'a> {
+    file: &'a WorldFile,
+    options: &'a WorldBakeOptions,
+}
+
+impl InBakeReal for WorldJob<'_> {
+    type Output = Result<String, SceneFileError>;
+    fn call<R: BakeLiteral>(self) -> Self::Output {
+        world_as::<R>(self.file, self.options)
+    }
+}
+
+const ALLOW: &str = "#[allow(clippy::approx_constant, clippy::excessive_precision)]";
+
+fn world_as<R: BakeLiteral>(
+    file: &WorldFile,
+    options: &WorldBakeOptions,
+) -> Result<String, SceneFileError> {
+    let data = file.data::<R>();
+    let settings = options.settings;
+    data.with_world(|world| WorldRenderer::new(world, &settings).map(|_| ()))
+        .map_err(|e| file.locate(&e))?;
+
+    let name = file.path.file_name().map_or_else(
+        || file.path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let size = if settings.width == settings.height {
+        format!(" --size {}", settings.width)
+    } else {
+        String::new()
+    };
+    let sampling_args = match settings.sampling {
+        Sampling::Centre => " --sampling centre".to_owned(),
+        Sampling::Regular { n } => format!(" --sampling regular --samples {n}"),
+        Sampling::Jittered { n } => format!(" --sampling jittered --samples {n}"),
+        Sampling::Adaptive { .. } => " --sampling adaptive".to_owned(),
+    };
+    let mut s = String::new();
+    write_preamble::<R>(
+        &mut s,
+        &format!(
+            "Scene {name} (lecture renderer, phong) in {}, {}x{} pixels, depth {}, {}, seed {}.",
+            R::NAME,
+            settings.width,
+            settings.height,
+            settings.depth,
+            sampling_words(settings.sampling),
+            settings.seed
+        ),
+        &format!(
+            "cardray bake {} -o OUT.rs {}{size} --depth {}{sampling_args} --seed {}",
+            file.path.display(),
+            format_arguments(options.real, options.math),
+            settings.depth,
+            settings.seed
+        ),
+    );
+    let _ = writeln!(s, "/// Picture width in pixels.");
+    let _ = writeln!(s, "pub const WIDTH: u32 = {};", settings.width);
+    let _ = writeln!(s, "/// Picture height in pixels.");
+    let _ = writeln!(s, "pub const HEIGHT: u32 = {};", settings.height);
+    let _ = writeln!(
+        s,
+        "/// Recursion depth (1 is camera rays only, each more one more bounce)."
+    );
+    let _ = writeln!(s, "pub const DEPTH: u32 = {};", settings.depth);
+    let sampling = match settings.sampling {
+        Sampling::Centre => "cardray::Sampling::Centre".to_owned(),
+        Sampling::Regular { n } => format!("cardray::Sampling::Regular {{ n: {n} }}"),
+        Sampling::Jittered { n } => format!("cardray::Sampling::Jittered {{ n: {n} }}"),
+        Sampling::Adaptive {
+            threshold,
+            max_depth,
+        } => format!(
+            "cardray::Sampling::Adaptive {{ threshold: {}, max_depth: {max_depth} }}",
+            threshold.literal()
+        ),
+    };
+    let _ = writeln!(s, "/// Picture size, depth, sampling and seed.");
+    let _ = writeln!(
+        s,
+        "pub const SETTINGS: cardray::WorldSettings = cardray::WorldSettings {{\n    \
+         width: WIDTH,\n    height: HEIGHT,\n    depth: DEPTH,\n    sampling: {sampling},\n    \
+         seed: {},\n}};",
+        settings.seed
+    );
+
+    // Materials, in file order (objects refer to them by index).
+    let _ = writeln!(s, "/// The materials, in file order.");
+    for (i, m) in file.materials.iter().enumerate() {
+        let _ = writeln!(s, "/// - {i}: `{}`", m.name.replace('`', "'"));
+    }
+    let _ = writeln!(s, "{ALLOW}");
+    let _ = writeln!(
+        s,
+        "pub static MATERIALS: [cardray::PhongMaterial<BakedReal>; {}] = [",
+        data.materials.len()
+    );
+    for m in &data.materials {
+        let _ = writeln!(
+            s,
+            "    cardray::PhongMaterial {{\n        colour: {},\n        ambient: {},\n        \
+             diffuse: {},\n        specular: {},\n        shininess: {},\n        \
+             reflection: {},\n        transmission: {},\n        refractive_index: {},\n    }},",
+            vec_literal(m.colour),
+            m.ambient.literal(),
+            m.diffuse.literal(),
+            m.specular.literal(),
+            m.shininess,
+            m.reflection.literal(),
+            m.transmission.literal(),
+            m.refractive_index.literal()
+        );
+    }
+    let _ = writeln!(s, "];");
+
+    let _ = writeln!(s, "/// The lights, in file order.");
+    let _ = writeln!(s, "{ALLOW}");
+    let _ = writeln!(
+        s,
+        "pub static LIGHTS: [cardray::Light<BakedReal>; {}] = [",
+        data.lights.len()
+    );
+    for l in &data.lights {
+        let _ = writeln!(s, "    {},", light_literal(l));
+    }
+    let _ = writeln!(s, "];");
+
+    for (i, vertices) in data.vertex_arrays.iter().enumerate() {
+        let _ = writeln!(s, "/// The vertices of polygon array {i}.");
+        let _ = writeln!(s, "{ALLOW}");
+        let _ = writeln!(
+            s,
+            "pub static VERTICES_{i}: [cardray::Vec3<BakedReal>; {}] = [",
+            vertices.len()
+        );
+        for &v in vertices {
+            let _ = writeln!(s, "    {},", vec_literal(v));
+        }
+        let _ = writeln!(s, "];");
+    }
+
+    let _ = writeln!(s, "/// The objects, in file order.");
+    let _ = writeln!(s, "{ALLOW}");
+    let _ = writeln!(
+        s,
+        "pub static OBJECTS: [cardray::Object<'static, BakedReal>; {}] = [",
+        data.objects.len()
+    );
+    for o in &data.objects {
+        let transform = match &o.transform {
+            None => "None".to_owned(),
+            Some(t) => format!("Some({})", transform_literal(t)),
+        };
+        let _ = writeln!(
+            s,
+            "    cardray::Object {{\n        shape: {},\n        transform: {transform},\n        \
+             material: {},\n    }},",
+            shape_literal(&o.shape),
+            o.material
+        );
+    }
+    let _ = writeln!(s, "];");
+
+    let camera = match data.camera {
+        Camera::Minray { aov_degrees } => format!(
+            "cardray::Camera::Minray {{ aov_degrees: {} }}",
+            aov_degrees.literal()
+        ),
+        Camera::LookAt(c) => format!(
+            "cardray::Camera::LookAt(cardray::LookAt {{\n        eye: {},\n        target: {},\n        \
+             up: {},\n        vfov_degrees: {},\n        aperture: {},\n        \
+             focus_distance: {},\n    }})",
+            vec_literal(c.eye),
+            vec_literal(c.target),
+            vec_literal(c.up),
+            c.vfov_degrees.literal(),
+            c.aperture.literal(),
+            c.focus_distance.literal()
+        ),
+    };
+    let _ = writeln!(
+        s,
+        "/// The world: objects, materials, lights, camera, ambient light and background."
+    );
+    let _ = writeln!(s, "{ALLOW}");
+    let _ = writeln!(
+        s,
+        "pub static WORLD: cardray::World<'static, BakedReal> = cardray::World::new(\n    \
+         &OBJECTS,\n    &MATERIALS,\n    &LIGHTS,\n    {camera},\n    {},\n    {},\n);",
+        vec_literal(data.ambient),
+        vec_literal(data.background)
+    );
+    let _ = writeln!(s, "/// The renderer this scene is drawn with.");
+    let _ = writeln!(
+        s,
+        "pub type BakedRenderer = cardray::WorldRenderer<'static, BakedReal>;"
+    );
+    let _ = writeln!(
+        s,
+        "/// The scene's renderer, checked (`cardray::WorldRenderer::new`)."
+    );
+    let _ = writeln!(
+        s,
+        "pub fn renderer() -> Result<BakedRenderer, cardray::SceneError> {{\n    \
+         cardray::WorldRenderer::new(&WORLD, &SETTINGS)\n}}"
+    );
+    write_report(
+        &mut s,
+        &[
+            ("renderer", "phong".to_owned()),
+            ("depth", settings.depth.to_string()),
+            ("sampling", sampling_words(settings.sampling)),
+            ("seed", settings.seed.to_string()),
+            ("objects", data.objects.len().to_string()),
+            ("lights", data.lights.len().to_string()),
+        ],
+    );
+    Ok(s)
+}
+
+fn light_literal<R: BakeLiteral>(l: &Light<R>) -> String {
+    match *l {
+        Light::Point { position, colour } => format!(
+            "cardray::Light::Point {{ position: {}, colour: {} }}",
+            vec_literal(position),
+            vec_literal(colour)
+        ),
+        Light::Directional { direction, colour } => format!(
+            "cardray::Light::Directional {{ direction: {}, colour: {} }}",
+            vec_literal(direction),
+            vec_literal(colour)
+        ),
+        Light::Sphere {
+            centre,
+            radius,
+            colour,
+            samples,
+        } => format!(
+            "cardray::Light::Sphere {{ centre: {}, radius: {}, colour: {}, samples: {samples} }}",
+            vec_literal(centre),
+            radius.literal(),
+            vec_literal(colour)
+        ),
+        Light::Rectangle {
+            corner,
+            edge_u,
+            edge_v,
+            colour,
+            samples,
+        } => format!(
+            "cardray::Light::Rectangle {{ corner: {}, edge_u: {}, edge_v: {}, colour: {}, \
+             samples: {samples} }}",
+            vec_literal(corner),
+            vec_literal(edge_u),
+            vec_literal(edge_v),
+            vec_literal(colour)
+        ),
+    }
+}
+
+fn extent_literal<R: BakeLiteral>(e: &Extent<R>) -> String {
+    match *e {
+        Extent::Infinite => "cardray::shapes::Extent::Infinite".to_owned(),
+        Extent::Capped { z_min, z_max } => format!(
+            "cardray::shapes::Extent::Capped {{ z_min: {}, z_max: {} }}",
+            z_min.literal(),
+            z_max.literal()
+        ),
+    }
+}
+
+fn shape_literal<R: BakeLiteral>(shape: &ShapeSpec<R>) -> String {
+    let p = "cardray::shapes";
+    match *shape {
+        ShapeSpec::Sphere { centre, radius } => format!(
+            "{p}::Shape::Sphere({p}::Sphere::new({}, {}))",
+            vec_literal(centre),
+            radius.literal()
+        ),
+        ShapeSpec::Plane { point, normal } => format!(
+            "{p}::Shape::Plane({p}::Plane::new({}, {}))",
+            vec_literal(point),
+            vec_literal(normal)
+        ),
+        ShapeSpec::Cylinder { radius, extent } => format!(
+            "{p}::Shape::Cylinder({p}::Cylinder::new({}, {}))",
+            radius.literal(),
+            extent_literal(&extent)
+        ),
+        ShapeSpec::Cone { extent } => format!(
+            "{p}::Shape::Cone({p}::Cone::new({}))",
+            extent_literal(&extent)
+        ),
+        ShapeSpec::Box { min, max } => format!(
+            "{p}::Shape::AaBox({p}::AaBox::new({}, {}))",
+            vec_literal(min),
+            vec_literal(max)
+        ),
+        ShapeSpec::Triangle { vertices, normals } => {
+            let three = |v: [Vec3<R>; 3]| {
+                format!(
+                    "[{}, {}, {}]",
+                    vec_literal(v[0]),
+                    vec_literal(v[1]),
+                    vec_literal(v[2])
+                )
+            };
+            let normals =
+                normals.map_or_else(|| "None".to_owned(), |n| format!("Some({})", three(n)));
+            format!(
+                "{p}::Shape::Triangle({p}::Triangle::new({}, {normals}))",
+                three(vertices)
+            )
+        }
+        ShapeSpec::Polygon { vertices, rule } => {
+            let rule = match rule {
+                FillRule::Convex => "Convex",
+                FillRule::NonZero => "NonZero",
+                FillRule::EvenOdd => "EvenOdd",
+            };
+            format!(
+                "{p}::Shape::Polygon({p}::Polygon::new(&VERTICES_{vertices}, {p}::FillRule::{rule}))"
+            )
+        }
+    }
+}
+
+fn affine_literal<R: BakeLiteral>(a: &Affine<R>) -> String {
+    format!(
+        "cardray::Affine {{ rows: [{}, {}, {}], translation: {} }}",
+        vec_literal(a.rows[0]),
+        vec_literal(a.rows[1]),
+        vec_literal(a.rows[2]),
+        vec_literal(a.translation)
+    )
+}
+
+fn transform_literal<R: BakeLiteral>(t: &Transform<R>) -> String {
+    let n = t.normal_rows();
+    format!(
+        "cardray::Transform::from_parts(\n            {},\n            {},\n            [{}, {}, {}],\n        )",
+        affine_literal(t.to_world()),
+        affine_literal(t.to_local()),
+        vec_literal(n[0]),
+        vec_literal(n[1]),
+        vec_literal(n[2])
+    )
+}
