@@ -22,11 +22,21 @@
 //! x86-64 evaluates the `kd`/`kl` terms first. This port has no globals, so the question
 //! does not arise: it computes what that evaluation order computes.
 //!
-//! Two shortcuts the original does not take, both proved harmless by the byte-identical
-//! tests: a reflected ray is traced only when `ks != 0` and a refracted one only when
-//! `kt != 0` (the original adds `0 * R`, which equals `+0` for the finite colours trace
-//! returns, and `x + 0 == x`), and lights are the spheres with `kl != 0` (for the others
-//! `e = 0 * (N.L)` is never `> 0`).
+//! Shortcuts the original does not take, each one leaving every bit of the result as it
+//! is (proved by the byte-identical tests against the C, and argued here):
+//!
+//! - a reflected ray is traced only when `ks != 0` and a refracted one only when `kt != 0`:
+//!   the original adds `0 * R`, which is `+-0` for the finite colours trace returns, and
+//!   `x + 0 == x` for every `x` that is not `-0` (no sum here is: they start from `+0`);
+//! - lights are the spheres with `kl != 0` (for the others `e = 0 * (N.L)` is never `> 0`);
+//! - a surface with `kd = 0` gathers no light (`kd * light` is `+-0`, `light` being finite
+//!   by [`Scene::validate`]), so its shadow rays are not traced, and a sphere with
+//!   `kd = ks = kt = 0` (minray's lights, and the listing's sky) is just its glow `kl * C`;
+//! - the shadow test [`ClassicTracer::sees`] answers "is the nearest hit this light?"
+//!   without finding the nearest hit, and stops at the first sphere that is in the way.
+//!
+//! Together they took the listing's scene from 4,259 to about 2,740 instructions per pixel
+//! on the Cortex-M4F (128², depth 3, f32; `docs/footprint.md`).
 
 use crate::hit_strategy::HitStrategy;
 use crate::variant::RootRules;
@@ -70,6 +80,42 @@ impl<'s, R: Real> ClassicTracer<'s, R> {
         best.map(|index| (index, tmin))
     }
 
+    /// Whether `intersect(origin, dir)` would return sphere `target`: minray's shadow test,
+    /// without the search for the nearest sphere.
+    ///
+    /// `intersect` tests spheres last to first and keeps a hit only when it is strictly
+    /// nearer than the best so far (at first `initial_tmin`). So `target`, with accepted root
+    /// `u < initial_tmin`, is the answer exactly when no later sphere has an accepted root
+    /// `<= u` (it would be kept first, and `u` is not strictly nearer) and no earlier sphere
+    /// has an accepted root `< u` (it would replace `target`). Any such sphere decides the
+    /// question, so the test stops at the first one: a shadowed point usually costs two
+    /// sphere tests instead of all of them. Roots are computed exactly as `intersect`
+    /// computes them, so the answer is the same in every number format (NaN roots are
+    /// accepted by neither).
+    #[inline]
+    pub(crate) fn sees(&self, target: usize, origin: Vec3<R>, dir: Vec3<R>) -> bool {
+        let (rules, strategy) = (&self.rules, self.strategy);
+        let Some(goal) = self.spheres.get(target) else {
+            return false;
+        };
+        let u = goal.minray_root(origin, dir, rules, strategy);
+        if !(rules.accepts(u) && u < rules.initial_tmin) {
+            return false;
+        }
+        let root = |s: &Sphere<R>| s.minray_root(origin, dir, rules, strategy);
+        let (before, after) = self.spheres.split_at(target);
+        let after = after.get(1..).unwrap_or(&[]);
+        let blocks_after = |s: &Sphere<R>| {
+            let v = root(s);
+            rules.accepts(v) && v <= u
+        };
+        let blocks_before = |s: &Sphere<R>| {
+            let v = root(s);
+            rules.accepts(v) && v < u
+        };
+        !(after.iter().any(blocks_after) || before.iter().any(blocks_before))
+    }
+
     /// minray's `trace`: the colour seen along `origin + t * dir` with `level` bounces left
     /// (0 gives black, 1 primary rays only).
     ///
@@ -87,6 +133,11 @@ impl<'s, R: Real> ClassicTracer<'s, R> {
             return self.ambient; // unreachable: `intersect` returns indices into `spheres`
         };
         let m = &sphere.material;
+        let glow = Vec3::ZERO.add_scaled(m.emission, sphere.colour);
+        if m.diffuse == R::ZERO && m.specular == R::ZERO && m.transmission == R::ZERO {
+            // minray's lights: nothing below depends on the hit point (see `inner`).
+            return glow;
+        }
         let mut eta = m.refractive_index;
         let point = origin.add_scaled(tmin, dir);
         // minray's normal points from the hit point to the centre: inward for a ray from
@@ -100,30 +151,31 @@ impl<'s, R: Real> ClassicTracer<'s, R> {
         }
         // Where secondary rays start: the hit point itself (the original) or the point moved
         // a few ULPs off the surface, to the side each ray leaves from (robust).
-        let (outside, inside) = match self.strategy {
-            HitStrategy::Original => (point, point),
-            HitStrategy::Robust => (
-                offset_point(point, normal),
-                offset_point(point, normal.negated()),
-            ),
+        let leave = |side: Vec3<R>| match self.strategy {
+            HitStrategy::Original => point,
+            HitStrategy::Robust => offset_point(point, side),
         };
+        let outside = leave(normal);
 
-        let mut light = self.ambient;
-        for (l, lamp) in self.spheres.iter().enumerate().rev() {
-            if lamp.material.emission == R::ZERO {
-                continue;
+        // A surface with kd = 0 (minray's lights) adds kd * light = +-0 to a sum that is not
+        // -0, which changes nothing: its shadow rays are not traced. (`light` is finite:
+        // Scene::validate bounds the sum; see `SceneError::LightTooBright`.)
+        let inner = if m.diffuse == R::ZERO {
+            glow
+        } else {
+            let mut light = self.ambient;
+            for (l, lamp) in self.spheres.iter().enumerate().rev() {
+                if lamp.material.emission == R::ZERO {
+                    continue;
+                }
+                let towards = (lamp.centre - outside).unit();
+                let e = lamp.material.emission * normal.dot(towards);
+                if e > R::ZERO && self.sees(l, outside, towards) {
+                    light = light.add_scaled(e, lamp.colour);
+                }
             }
-            let towards = (lamp.centre - outside).unit();
-            let e = lamp.material.emission * normal.dot(towards);
-            if e > R::ZERO && self.intersect(outside, towards).map(|hit| hit.0) == Some(l) {
-                light = light.add_scaled(e, lamp.colour);
-            }
-        }
-        let light = light.filtered_by(sphere.colour);
-
-        let inner = Vec3::ZERO
-            .add_scaled(m.emission, sphere.colour)
-            .add_scaled(m.diffuse, light);
+            glow.add_scaled(m.diffuse, light.filtered_by(sphere.colour))
+        };
         let with_reflection = if m.specular == R::ZERO {
             inner
         } else {
@@ -137,7 +189,7 @@ impl<'s, R: Real> ClassicTracer<'s, R> {
         let e = R::ONE - eta * eta * (R::ONE - cos * cos);
         let refracted = if e > R::ZERO {
             let bend = Vec3::ZERO.add_scaled(eta * cos - e.sqrt(), normal);
-            self.trace(level, inside, bend.add_scaled(eta, dir))
+            self.trace(level, leave(normal.negated()), bend.add_scaled(eta, dir))
         } else {
             Vec3::ZERO
         };
@@ -158,6 +210,59 @@ mod tests {
             MinrayVariant::Card.root_rules(),
             HitStrategy::Original,
         )
+    }
+
+    /// `sees(l, ...)` must answer exactly "does `intersect` return `l`?", ties included.
+    fn sees_agrees_with_intersect<R: Real>() {
+        // Duplicated spheres make exact ties between roots; one sphere contains the origin.
+        let spheres: [Sphere<R>; 6] = [
+            [0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0.3, 1.7],
+            [0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0.3, 1.7],
+            [-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2],
+            [3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5],
+            [0., 0., 0., 1., 1., 1., 30., 0.5, 0., 0., 0.1, 1.],
+            [3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5],
+        ]
+        .map(|n| Sphere::from_f64(&Sphere::from_minray(n)));
+        let scene = Scene::new(&spheres, Vec3::ZERO, 25.0);
+        let mut state = 0x853c_49e6_748f_ea9b_u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            R::from_f64((state >> 11) as f64 / (1u64 << 53) as f64 * 24.0 - 12.0)
+        };
+        for variant in [MinrayVariant::Card, MinrayVariant::Listing] {
+            for strategy in [HitStrategy::Original, HitStrategy::Robust] {
+                let t = ClassicTracer::new(&scene, variant.root_rules(), strategy);
+                for _ in 0..3000 {
+                    let origin = Vec3::new(next(), next(), next());
+                    let dir = Vec3::new(next(), next(), next()).unit();
+                    let nearest = t.intersect(origin, dir).map(|hit| hit.0);
+                    for l in 0..spheres.len() + 1 {
+                        assert_eq!(
+                            t.sees(l, origin, dir),
+                            nearest == Some(l),
+                            "{origin:?} {dir:?}"
+                        );
+                    }
+                    // Rays from the centre of a duplicated light: its two copies tie.
+                    let lamp = spheres[3].centre;
+                    let nearest = t.intersect(lamp, dir).map(|hit| hit.0);
+                    for l in 0..spheres.len() {
+                        assert_eq!(t.sees(l, lamp, dir), nearest == Some(l));
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn shadow_test_equals_nearest_hit_in_every_format() {
+        sees_agrees_with_intersect::<f64>();
+        sees_agrees_with_intersect::<f32>();
+        sees_agrees_with_intersect::<crate::Q32_32>();
+        sees_agrees_with_intersect::<crate::Q16_16>();
     }
 
     #[test]

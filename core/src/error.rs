@@ -117,6 +117,12 @@ pub enum SceneError {
         /// Whether the object is too small (`limit` is the least radius).
         too_small: bool,
     },
+    /// The ambient colour plus every light's `kl * colour` can exceed the number format's
+    /// range, so the light falling on a surface would not be a finite number.
+    LightTooBright {
+        /// The format's name.
+        format: &'static str,
+    },
     /// The caller's row buffer is shorter than the picture is wide.
     RowBufferTooShort {
         /// Pixels a row needs.
@@ -183,6 +189,11 @@ impl fmt::Display for SceneError {
                 material + 1
             ),
             Self::Sampling(reason) => write!(f, "sampling: {reason}"),
+            Self::LightTooBright { format } => write!(
+                f,
+                "lights: the ambient colour plus every sphere's kl times its colour \
+                 overflows {format}"
+            ),
             Self::FormatRange {
                 format,
                 sphere,

@@ -169,14 +169,17 @@ impl Real for f64 {
     }
     #[inline]
     fn quantise(self) -> u8 {
-        let rounded = libm::rint(255.0 * self);
-        if rounded < 0.0 {
-            0
-        } else if rounded > 255.0 {
+        // Round half to even as `rint` does, by adding and removing 2^52: exact for
+        // 0 <= x < 2^52 in the default rounding mode, and much cheaper than a software
+        // `rint` (the M4F's FPU has no rounding instruction). NaN fails both tests: 0.
+        const ROUND: f64 = 4_503_599_627_370_496.0;
+        let x = 255.0 * self;
+        if x >= 255.0 {
             255
+        } else if x >= 0.0 {
+            ((x + ROUND) - ROUND) as u8
         } else {
-            // In 0..=255 and integral (NaN fails both tests above and `as` maps it to 0).
-            rounded as u8
+            0
         }
     }
     #[inline]
@@ -249,13 +252,17 @@ impl Real for f32 {
     }
     #[inline]
     fn quantise(self) -> u8 {
-        let rounded = libm::rintf(255.0 * self);
-        if rounded < 0.0 {
-            0
-        } else if rounded > 255.0 {
+        // Round half to even as `rint` does, by adding and removing 2^23: exact for
+        // 0 <= x < 2^23 in the default rounding mode, and much cheaper than a software
+        // `rint` (the M4F's FPU has no rounding instruction). NaN fails both tests: 0.
+        const ROUND: f32 = 8_388_608.0;
+        let x = 255.0 * self;
+        if x >= 255.0 {
             255
+        } else if x >= 0.0 {
+            ((x + ROUND) - ROUND) as u8
         } else {
-            rounded as u8
+            0
         }
     }
     #[inline]
@@ -279,6 +286,41 @@ impl Real for f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The reference: the listing's `printf("%.0f", 255 * v)` rounding (libm's `rint`), clamped.
+    fn by_rint(x: f64) -> u8 {
+        let r = libm::rint(x);
+        if r < 0.0 {
+            0
+        } else if r > 255.0 {
+            255
+        } else {
+            r as u8
+        }
+    }
+
+    #[test]
+    fn quantise_equals_rint_then_clamp() {
+        // Every half-way point and its neighbours (the cases rounding can get wrong), then a
+        // stride through all f32 values from -1 to 2.
+        for k in -2..=520 {
+            let half = f64::from(k) * 0.5;
+            for x in [half, half.next_down(), half.next_up()] {
+                assert_eq!((x / 255.0).quantise(), by_rint(255.0 * (x / 255.0)), "{x}");
+                let v = (x / 255.0) as f32;
+                assert_eq!(v.quantise(), by_rint(f64::from(255.0 * v)), "{v}");
+            }
+        }
+        for bits in (0..u32::MAX).step_by(4099) {
+            let v = f32::from_bits(bits);
+            if v.abs() <= 2.0 {
+                assert_eq!(v.quantise(), by_rint(f64::from(255.0 * v)), "{v}");
+            }
+        }
+        assert_eq!(f32::NAN.quantise(), 0);
+        assert_eq!(f64::NEG_INFINITY.quantise(), 0);
+        assert_eq!(f32::INFINITY.quantise(), 255);
+    }
 
     #[test]
     fn quantise_rounds_half_to_even_and_clamps() {

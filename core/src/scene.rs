@@ -53,7 +53,8 @@ impl<R: Real> Scene<'_, R> {
         self.spheres
             .iter()
             .enumerate()
-            .try_for_each(|(i, s)| validate_sphere(i, s))
+            .try_for_each(|(i, s)| validate_sphere(i, s))?;
+        check_light_sum(self)
     }
 }
 
@@ -84,6 +85,25 @@ impl<R: Real> Scene<'_, R> {
     pub fn check_range<T: Real>(&self) -> Result<(), SceneError> {
         self.validate()?;
         check_format_range::<T, R>(self.spheres)
+    }
+}
+
+/// The light a surface can receive is `ambient + sum of e * colour` over the lights with
+/// `e = kl * (N.L)`, `|N.L| <= 1`; twice the bound of that sum must be finite, so the sum
+/// is always a finite number (the renderer relies on it: `0 * light` is then `+-0`).
+fn check_light_sum<R: Real>(scene: &Scene<'_, R>) -> Result<(), SceneError> {
+    let largest = |v: Vec3<R>| {
+        let (x, y, z) = (v.x.abs(), v.y.abs(), v.z.abs());
+        let xy = if x > y { x } else { y };
+        if xy > z { xy } else { z }
+    };
+    let sum = scene.spheres.iter().fold(largest(scene.ambient), |sum, s| {
+        sum + s.material.emission.abs() * largest(s.colour)
+    });
+    if (sum + sum).is_finite() {
+        Ok(())
+    } else {
+        Err(SceneError::LightTooBright { format: R::NAME })
     }
 }
 
@@ -271,6 +291,24 @@ mod tests {
         assert_eq!(
             Scene::new(&none, Vec3::new(f64::INFINITY, 0.0, 0.0), 25.0).validate(),
             Err(SceneError::NonFiniteAmbient)
+        );
+    }
+
+    #[test]
+    fn lights_whose_sum_overflows_the_format_are_refused() {
+        // Each light alone is finite in f32, but the light a surface gathers from both is not.
+        let mut lamp = GOOD;
+        lamp.material.emission = 1e38;
+        let spheres = [lamp, lamp];
+        let f32s = [
+            Sphere::<f32>::from_f64(&lamp),
+            Sphere::<f32>::from_f64(&lamp),
+        ];
+        assert_eq!(Scene::new(&spheres, Vec3::ZERO, 25.0).validate(), Ok(()));
+        let scene = Scene::new(&f32s, Vec3::ZERO, 25.0);
+        assert_eq!(
+            scene.validate(),
+            Err(SceneError::LightTooBright { format: "f32" })
         );
     }
 
