@@ -276,3 +276,41 @@ fn f32_is_close_to_f64() {
     }
     eprintln!("{}", report.join("\n"));
 }
+
+/// Fast maths (micromath plus Newton steps, `cardray::Fast`) renders every lecture scene as
+/// exact maths does, in both float formats. `Fast<f64>` once started its Newton steps from
+/// micromath's 3.4 % and stopped at 3e-11, a thousand times f64's surface offset: measured
+/// 20.8 dB on primitives.toml and 13.1 dB on whitted.toml (shadow acne). Now the pictures
+/// are identical or within a level (transforms.toml, 80 dB at 96²), except for a few
+/// polygon edge pixels (polygons.toml f64: 99.89 % within 2 levels); the bound allows them.
+#[test]
+fn fast_maths_is_close_to_exact() {
+    for name in SCENES {
+        let file = load(name);
+        let settings = small(&file);
+        for (format, exact, fast) in [
+            (
+                "f64",
+                render::<f64>(&file, &settings, Threads::AllCores),
+                render::<cardray::Fast<f64>>(&file, &settings, Threads::AllCores),
+            ),
+            (
+                "f32",
+                render::<f32>(&file, &settings, Threads::AllCores),
+                render::<cardray::Fast<f32>>(&file, &settings, Threads::AllCores),
+            ),
+        ] {
+            let (max, mean, within) = difference(&exact, &fast);
+            eprintln!(
+                "{name}, {format}: largest {max}, mean {mean:.4}, within 2 levels {:.3} %",
+                within * 100.0
+            );
+            assert!(
+                mean <= 0.01 && within >= 0.998,
+                "{name}, {format}: fast maths is too far from exact: mean channel difference \
+                 {mean:.3} (bound 0.01), {:.2} % within 2 levels (bound 99.8 %)",
+                within * 100.0
+            );
+        }
+    }
+}

@@ -11,12 +11,12 @@
 //! | 0 | 3.4 % | micromath as it is (`invsqrt`; `sqrt` is its own bit trick, 6 %) |
 //! | 1 | 0.17 % | the original "fast inverse square root" |
 //! | 2 | 5e-6 | about `f32`'s own accuracy |
-//! | 3 (default) | 1e-11 (`f64`; the others are then exact to their rounding) | enough for every format here |
+//! | 3 (default) | exact to the format's rounding (`f64` starts from the 0.17 % of one `f32` step) | enough for every format here |
 //!
 //! | | `1/sqrt` start | `sin_cos` |
 //! |---|---|---|
 //! | `Fast<f32>` | micromath's `invsqrt` (the magic-constant trick) | micromath's (polynomial, < 0.002) |
-//! | `Fast<f64>` | the same in `f32`, widened; Newton steps in `f64` | the same in `f32`, widened |
+//! | `Fast<f64>` | the same in `f32` plus one `f32` Newton step, widened; Newton steps in `f64` | the same in `f32`, widened |
 //! | `Fast<Q16_16>`, `Fast<Q32_32>` | the same trick on the integer (log-linear, same bias), Newton steps in integers | CORDIC with 16 instead of 32 rotations (< 5e-5) |
 //!
 //! The renderer is very sensitive to unit vectors: minray's roots assume `|D| = 1`, and a
@@ -25,7 +25,10 @@
 //! `N = 1` are not recognisable (about 19 and 20 dB against the exact maths), `N = 2` is
 //! enough for `f32` and Q16.16 but not for `f64` and Q32.32 (whose surface offsets are
 //! finer), and with `N = 3` every format renders the card's picture exactly as its exact
-//! maths does. The choice is independent of the number format. Every `Fast<T, N>` uses
+//! maths does. The lecture scenes need `f64`'s unit vectors within its offsets, which is
+//! why `Fast<f64>` starts one step ahead: from micromath's 3.4 %, three steps stop at
+//! 3e-11 and `primitives.toml` came out at 20.8 dB, `whitted.toml` at 13.1 dB against exact
+//! maths; from 0.17 % they are identical, `transforms.toml` within one level (80 dB). The choice is independent of the number format. Every `Fast<T, N>` uses
 //! [`HitStrategy::Robust`]. Everything stays deterministic (IEEE operations and bit
 //! manipulations, or integer code).
 //!
@@ -86,10 +89,18 @@ impl FastMath for f32 {
     }
 }
 
-/// micromath's `invsqrt` of `x` in `f32`, widened and refined by `newton` steps in `f64`.
+/// micromath's `invsqrt` of `x` in `f32`, widened and refined by `newton` steps in `f64`;
+/// with `newton > 0` the `f32` start gets one step in `f32` first (the classic fast inverse
+/// square root, 0.17 %), so that three `f64` steps reach `f64`'s own precision (3.4 % would
+/// stop at 3e-11, a thousand times the `f64` surface offset: shadow acne).
 #[inline]
 fn inv_sqrt_f64(x: f64, newton: u32) -> f64 {
-    let mut y = f64::from(F32Ext::invsqrt(x as f32));
+    let start = if newton == 0 {
+        F32Ext::invsqrt(x as f32)
+    } else {
+        inv_sqrt_f32(x as f32, 1)
+    };
+    let mut y = f64::from(start);
     for _ in 0..newton {
         y = y * (1.5 - 0.5 * x * y * y);
     }
