@@ -44,7 +44,9 @@ impl<R: Real> Affine<R> {
 pub enum TransformError {
     /// A number is NaN or infinite.
     NonFinite,
-    /// The 3x3 part has determinant zero (or too close to zero for its inverse to be finite).
+    /// The 3x3 part has determinant zero, or is so close to singular that its inverse has
+    /// an entry above 2^47 (`f32`) or 2^495 (`f64`), where local-space ray arithmetic would
+    /// overflow (an object scaled below about 1e-14 in `f32`).
     Singular,
 }
 
@@ -157,7 +159,7 @@ impl<R> Transform<R> {
 }
 
 macro_rules! const_constructors {
-    ($r:ty) => {
+    ($r:ty, $bits:ty, $mantissa:expr, $bias:expr) => {
         impl Transform<$r> {
             /// The identity.
             pub const IDENTITY: Self = match Self::try_from_rows([
@@ -185,24 +187,80 @@ macro_rules! const_constructors {
                     }
                     k += 1;
                 }
-                // Cofactors of the 3x3 part.
+                // Scale the 3x3 part by a power of two that brings its largest entry into
+                // [1, 2): exact, and it changes no bit of the inverse below (the cofactors
+                // scale by 4^k, the determinant by 8^k, the inverse by 2^k, all exactly),
+                // except that a matrix whose determinant would underflow (a uniform scale of
+                // 1e-13 has det 1e-39, below f32's normal range) still inverts.
+                let mut largest: $r = 0.0;
+                let mut k = 0;
+                while k < 9 {
+                    let v = m[k / 3][k % 3];
+                    let v = if v < 0.0 { -v } else { v };
+                    if v > largest {
+                        largest = v;
+                    }
+                    k += 1;
+                }
+                if largest == 0.0 {
+                    return Err(TransformError::Singular);
+                }
+                // 2^-exponent(largest), the exponent clamped so that the power is normal.
+                let exponent = (largest.to_bits() >> $mantissa) as i32 - $bias;
+                let exponent = if exponent < 1 - $bias {
+                    1 - $bias
+                } else if exponent > $bias - 1 {
+                    $bias - 1
+                } else {
+                    exponent
+                };
+                let down = <$r>::from_bits((($bias - exponent) as $bits) << $mantissa);
+                let [a, b, c, d, e, f, g, h, i] = [
+                    a * down,
+                    b * down,
+                    c * down,
+                    d * down,
+                    e * down,
+                    f * down,
+                    g * down,
+                    h * down,
+                    i * down,
+                ];
+                // Cofactors of the scaled 3x3 part.
                 let (ca, cb, cc) = (e * i - f * h, f * g - d * i, d * h - e * g);
                 let det = a * ca + b * cb + c * cc;
                 if det == 0.0 || !det.is_finite() {
                     return Err(TransformError::Singular);
                 }
+                // inverse = adjugate / det = transpose of the cofactor matrix / det, and
+                // `down` again for the scale taken out above.
                 let s = 1.0 / det;
-                // inverse = adjugate / det = transpose of the cofactor matrix / det.
-                let inv = [
+                let inv_scaled = [
                     [ca * s, (c * h - b * i) * s, (b * f - c * e) * s],
                     [cb * s, (a * i - c * g) * s, (c * d - a * f) * s],
                     [cc * s, (b * g - a * h) * s, (a * e - b * d) * s],
                 ];
+                let mut inv = [[0.0; 3]; 3];
                 let mut r = 0;
                 while r < 3 {
                     let mut col = 0;
                     while col < 3 {
-                        if !inv[r][col].is_finite() {
+                        inv[r][col] = inv_scaled[r][col] * down;
+                        col += 1;
+                    }
+                    r += 1;
+                }
+                let [[a, b, c, _], [d, e, f, _], [g, h, i, _]] = m;
+                // Local-space rays square coordinates up to (inverse entry * world extent):
+                // an inverse entry above 2^(bias/2 - 16) (2^47 for f32, 2^495 for f64) would
+                // overflow them for scenes 2^15 across, so the object would silently vanish.
+                let limit = <$r>::from_bits((($bias + $bias / 2 - 16) as $bits) << $mantissa);
+                let mut r = 0;
+                while r < 3 {
+                    let mut col = 0;
+                    while col < 3 {
+                        let v = inv[r][col];
+                        if !v.is_finite() || v > limit || v < -limit {
                             return Err(TransformError::Singular);
                         }
                         col += 1;
@@ -240,8 +298,8 @@ macro_rules! const_constructors {
     };
 }
 
-const_constructors!(f64);
-const_constructors!(f32);
+const_constructors!(f64, u64, 52, 1023);
+const_constructors!(f32, u32, 23, 127);
 
 impl Transform<f64> {
     /// From a glam affine transform (the host builds scale, rotation and translation with
@@ -326,7 +384,7 @@ mod tests {
             Transform::<f64>::try_from_rows(nan),
             Err(TransformError::NonFinite)
         );
-        // So small that the inverse overflows.
+        // So small that local-space rays would overflow (inverse 1e200 > 2^495).
         let tiny = [
             [1e-200, 0.0, 0.0, 0.0],
             [0.0, 1e-200, 0.0, 0.0],

@@ -7,7 +7,7 @@ use crate::material::PhongMaterial;
 use crate::object::Object;
 use crate::sampling::Sampling;
 use crate::shapes::{Extent, Shape};
-use crate::{Real, Vec3};
+use crate::{Real, Transform, Vec3};
 
 /// A scene for the lecture's renderer. Like minray's [`crate::Scene`] it borrows its
 /// arrays, so it can be `static`:
@@ -111,6 +111,15 @@ impl<R: Real> World<'_, R> {
                 index,
                 reason,
             })?;
+            if !o.transform.as_ref().is_none_or(carries_rays) {
+                return Err(SceneError::Invalid {
+                    what: "object",
+                    index,
+                    reason: "its transform shrinks it too far for this number format: \
+                             local-space rays would overflow (inverse entries above 2^47 \
+                             in f32, 2^495 in f64; a scale below about 1e-14 in f32)",
+                });
+            }
             if o.material >= self.materials.len() {
                 return Err(SceneError::NoSuchMaterial {
                     object: index,
@@ -174,6 +183,24 @@ impl<R: Real> World<'_, R> {
         }
         Ok(())
     }
+}
+
+/// Whether local-space rays through `t` stay finite in a float format: every entry of the
+/// inverse times 2^16 (a scene extent of 2^15, with room) must square to a finite number.
+/// The same bound as [`Transform::try_from_rows`] applies in the format's own arithmetic, so
+/// a transform computed in `f64` and converted to `f32` is held to `f32`'s limit. Fixed point
+/// is bounded by its own range check instead (its numbers saturate rather than overflow).
+fn carries_rays<R: Real>(t: &Transform<R>) -> bool {
+    if R::MAX_DISTANCE.is_finite() {
+        return true;
+    }
+    let room = R::from_f64(65536.0);
+    t.to_local().rows.iter().all(|row| {
+        [row.x, row.y, row.z].iter().all(|&v| {
+            let k = v * room;
+            (k * k).is_finite()
+        })
+    })
 }
 
 fn distance(a: Vec3<f64>, b: Vec3<f64>) -> f64 {

@@ -1749,7 +1749,7 @@ fn singular_transforms_are_refused_and_tiny_scales_render() {
     // pipeline gives NaN for zero scale (1/det = inf, 0 * inf = NaN), and in f32 from 1e-10,
     // where the local ray's b^2 overflows (inf - inf). The default never gives NaN; but in f32,
     // from s = 1e-19 (camera rays) or 1e-20 (these rays), the inverse's huge entries overflow
-    // D.D and the object silently disappears.
+    // D.D and the object would silently disappear: the world check refuses such transforms.
     for (row, uniform) in [([1.0, 0.0, 0.0], false), ([0.0, 0.0, 0.0], true)] {
         let k = row[0];
         let zero = [[k, 0.0, 0.0, 0.0], [0.0, k, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]];
@@ -1802,11 +1802,19 @@ fn singular_transforms_are_refused_and_tiny_scales_render() {
             assert_eq!(covered32, 384, "s {s:e}");
         }
     }
-    // Known limit: f32's own try_from_rows calls an invertible uniform scale of 1e-13
-    // singular (det = 1e-39 underflows); the f64 route (from_f64) accepts it.
-    assert!(tiny_scale::<f32>(1e-12, true).accepted_f32_rows);
-    assert!(!tiny_scale::<f32>(1e-13, true).accepted_f32_rows);
+    // f32's own try_from_rows inverts a uniform scale of 1e-13 (det = 1e-39 is below f32's
+    // normal range: it once called it singular; the matrix is now scaled by a power of two
+    // first), and refuses one whose inverse local-space rays cannot carry (above 2^47).
+    for s in [1e-12, 1e-13, 1e-14] {
+        assert!(tiny_scale::<f32>(s, true).accepted_f32_rows, "{s:e}");
+    }
+    assert!(!tiny_scale::<f32>(1e-15, true).accepted_f32_rows);
+    // Through f64 and from_f64, a 1e-20 flattening reaches f32 intact, where it would make the
+    // object vanish (every ray misses: D.D overflows); the world check refuses it instead.
     assert!(tiny_scale::<f32>(1e-20, false).missed == 60);
+    assert_eq!(flattened_picture::<f32>(1e-20), None);
+    assert!(flattened_picture::<f32>(1e-14).is_some());
+    assert!(flattened_picture::<f64>(1e-20).is_some());
 }
 
 #[test]
