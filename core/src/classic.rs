@@ -32,10 +32,11 @@
 //! - a surface with `kd = 0` gathers no light (`kd * light` is `+-0`, `light` being finite
 //!   by [`Scene::validate`]), so its shadow rays are not traced, and a sphere with
 //!   `kd = ks = kt = 0` (minray's lights, and the listing's sky) is just its glow `kl * C`;
+//! - at the last level no secondary ray is made (`trace` would return black for it);
 //! - the shadow test [`ClassicTracer::sees`] answers "is the nearest hit this light?"
 //!   without finding the nearest hit, and stops at the first sphere that is in the way.
 //!
-//! Together they took the listing's scene from 4,259 to about 2,740 instructions per pixel
+//! Together they took the listing's scene from 4,259 to about 2,680 instructions per pixel
 //! on the Cortex-M4F (128², depth 3, f32; `docs/footprint.md`).
 
 use crate::hit_strategy::HitStrategy;
@@ -176,6 +177,11 @@ impl<'s, R: Real> ClassicTracer<'s, R> {
             }
             glow.add_scaled(m.diffuse, light.filtered_by(sphere.colour))
         };
+        // With no level left, `trace` would return black for both secondary rays, and
+        // `x + k * 0` is `x`: they are not made.
+        if level == 0 {
+            return inner;
+        }
         let with_reflection = if m.specular == R::ZERO {
             inner
         } else {
