@@ -70,6 +70,8 @@ pub struct Requirements {
     pub features: BTreeSet<String>,
     /// Recursion depth.
     pub depth: u32,
+    /// Advice about the scene's arithmetic, if any.
+    pub notes: Vec<String>,
 }
 
 impl Requirements {
@@ -98,6 +100,36 @@ impl Requirements {
     }
 }
 
+/// From this distance from the eye, minray's original arithmetic (f64's default, kept for
+/// byte identity with the C) starts to self-shadow: measured 0.01 % of shadow rays at 600
+/// units, 0.07 % at 1,900, 2.4 % at 6,000 (docs/stability.md section 3).
+pub const ORIGINAL_ARITHMETIC_ACNE_FROM: f64 = 500.0;
+
+/// How far from the eye the farthest sphere that starts secondary rays (`kd`, `ks` or `kt`
+/// not 0) reaches, when that is beyond [`ORIGINAL_ARITHMETIC_ACNE_FROM`]: the scene then
+/// wants `--hit-strategy robust` in f64 too.
+pub fn original_arithmetic_acne_reach(file: &SceneFile) -> Option<f64> {
+    let reach = file
+        .spheres
+        .iter()
+        .filter(|s| {
+            let m = &s.material;
+            m.diffuse != 0.0 || m.specular != 0.0 || m.transmission != 0.0
+        })
+        .map(|s| s.centre.dot(s.centre).sqrt() + s.radius.abs())
+        .fold(0.0_f64, f64::max);
+    (reach > ORIGINAL_ARITHMETIC_ACNE_FROM).then_some(reach)
+}
+
+/// The advice for a scene [`original_arithmetic_acne_reach`] flags.
+pub fn original_arithmetic_advice(reach: f64) -> String {
+    format!(
+        "spheres that start secondary rays reach {reach:.0} units from the eye, where f64's \
+         default (original) arithmetic self-shadows (0.01 % of shadow rays at 600, 2.4 % at \
+         6,000; docs/stability.md section 3): render with --hit-strategy robust"
+    )
+}
+
 /// What a minray scene needs.
 pub fn minray_requirements(file: &SceneFile) -> Requirements {
     let mut r = Requirements {
@@ -110,6 +142,9 @@ pub fn minray_requirements(file: &SceneFile) -> Requirements {
         .iter()
         .filter(|s| s.material.emission != 0.0)
         .count();
+    if let Some(reach) = original_arithmetic_acne_reach(file) {
+        r.notes.push(original_arithmetic_advice(reach));
+    }
     r.capacity("spheres", file.spheres.len());
     r.capacity("lights (spheres with kl != 0)", lights);
     r.capacity("materials (one per sphere)", file.spheres.len());
@@ -678,6 +713,16 @@ pub fn report(
             )
         }
     );
+    if !req.notes.is_empty() {
+        let _ = writeln!(
+            s,
+            "
+notes:"
+        );
+        for n in &req.notes {
+            let _ = writeln!(s, "  {n}");
+        }
+    }
     s
 }
 
@@ -732,6 +777,25 @@ mod tests {
             AnyScene::World(w) => w,
             AnyScene::Minray(_) => panic!("{name} is a lecture scene"),
         }
+    }
+
+    #[test]
+    fn far_scenes_are_told_to_use_the_robust_arithmetic() {
+        let header = |y: f64| {
+            format!(
+                "#define DEPTH 2\n#define SIZE 16\n#define AOV 25\n#define NSPHERE 2\n\
+                 AMBIENT = {{.1, .1, .1}};\nSPHERE = {{ 0., {y}, 0., 1., 1., 1., .9, .5, .2, 0., 0., 1. ,\n\
+                 0., -6., 15., 1., 1., 1., 1000., 0., 0., 0., .6, 1. }};\n"
+            )
+        };
+        let near = scene_file::parse_minray_header(Path::new("near.h"), &header(6.0)).unwrap();
+        assert_eq!(original_arithmetic_acne_reach(&near), None);
+        assert!(minray_requirements(&near).notes.is_empty());
+        // The big light (radius 1000) starts no rays; the sphere at 2000 does.
+        let far = scene_file::parse_minray_header(Path::new("far.h"), &header(2000.0)).unwrap();
+        assert_eq!(original_arithmetic_acne_reach(&far), Some(2000.9));
+        let notes = minray_requirements(&far).notes;
+        assert!(notes[0].contains("--hit-strategy robust"), "{notes:?}");
     }
 
     #[test]

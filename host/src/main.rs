@@ -8,6 +8,7 @@ use cardray::{
     HitStrategy, MAX_DEPTH, MAX_SIDE, MinrayVariant, Real, RenderError, RenderSettings, Renderer,
     Scene, SceneError, Sphere,
 };
+use cardray_host::analyze;
 use cardray_host::output::{AtomicPicture, PictureFormat};
 use cardray_host::parallel::{self, Threads};
 use cardray_host::scene_file::{self, AnyScene, SceneFile};
@@ -206,7 +207,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Chart(args) => report(cardray_host::chart::run(&args)),
-        Command::Analyze(args) => report(cardray_host::analyze::run(&args)),
+        Command::Analyze(args) => report(analyze::run(&args)),
         Command::Render(args) => match render_command(&args) {
             Ok(()) => ExitCode::SUCCESS,
             Err(message) => {
@@ -297,8 +298,19 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
             .threads
             .map_or(Threads::AllCores, |n| Threads::Count(n as usize)),
     };
-    let (strategy, real) = with_real!(args.real, args.math, run_minray(&job, strategy));
-    let strategy = strategy?;
+    let (chosen, real) = with_real!(args.real, args.math, run_minray(&job, strategy));
+    let chosen = chosen?;
+    // f64's default arithmetic is the original's, for byte identity; far away it acnes.
+    let far = (strategy.is_none() && chosen == HitStrategy::Original)
+        .then(|| analyze::original_arithmetic_acne_reach(&file))
+        .flatten();
+    if let Some(reach) = far {
+        eprintln!(
+            "cardray: note: {}",
+            analyze::original_arithmetic_advice(reach)
+        );
+    }
+    let strategy = chosen;
     if !args.quiet {
         eprintln!(
             "cardray: {} -> {} ({width}x{height}, {}, {} constants, depth {depth}, {} hits) in {:.2} s",
