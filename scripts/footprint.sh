@@ -1,18 +1,23 @@
 #!/usr/bin/env bash
 # Measures what cardray costs on each firmware target and writes docs/footprint.md.
 #
-#   scripts/footprint.sh            # about 15 minutes on the development machine
+#   scripts/footprint.sh            # about 25 minutes on the development machine
 #
 # Every figure comes from a run of examples/firmware/qemu.sh (QEMU with -icount shift=0, an
 # in-guest instruction count, the stack painted and scanned, sizes from llvm-size), and
 # every run's picture is checked byte for byte against `cardray render`; a mismatch stops
-# the script. Environment: SIZE (default 128), OUT (default docs/footprint.md).
+# the script. Environment: SIZE (default 128), LECTURE_SIZE (default 64), OUT (default
+# docs/footprint.md).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 size=${SIZE:-128}
+lecture_size=${LECTURE_SIZE:-64}
 out=${OUT:-docs/footprint.md}
-qemu=examples/firmware/qemu.sh
+# The lecture renderer's scene: every primitive, two lights, one ray a pixel.
+lecture=primitives
+# QEMU_SH: another script with qemu.sh's interface (for testing this one).
+qemu=${QEMU_SH:-examples/firmware/qemu.sh}
 targets=(thumbv6m-none-eabi thumbv7m-none-eabi thumbv7em-none-eabihf riscv32imac-unknown-none-elf)
 declare -A board=([thumbv6m-none-eabi]="micro:bit, Cortex-M0"
   [thumbv7m-none-eabi]="LM3S6965, Cortex-M3" [thumbv7em-none-eabihf]="MPS2-AN386, Cortex-M4F"
@@ -20,18 +25,18 @@ declare -A board=([thumbv6m-none-eabi]="micro:bit, Cortex-M0"
 declare -A float=([thumbv6m-none-eabi]="soft" [thumbv7m-none-eabi]="soft"
   [thumbv7em-none-eabihf]="FPU (f32)" [riscv32imac-unknown-none-elf]="soft")
 
-# measure KEY [VAR=VALUE ...] TARGET [SIZE]: runs qemu.sh, keeps its key: value lines as
-# fig[KEY.name].
+# measure KEY [VAR=VALUE ...] TARGET [SIZE [SCENE]]: runs qemu.sh, keeps its key: value
+# lines as fig[KEY.name].
 declare -A fig
 measure() {
   local key=$1
   shift
   local envs=()
   while [[ $1 == *=* ]]; do envs+=("$1"); shift; done
-  local target=$1 n=${2:-$size}
+  local target=$1 n=${2:-$size} scene=${3:-minray}
   printf '%-44s' "$key" >&2
   local output
-  if ! output=$(env QUIET=1 "${envs[@]}" "$qemu" "$target" minray "$n" 2>&1); then
+  if ! output=$(env QUIET=1 "${envs[@]}" "$qemu" "$target" "$scene" "$n" 2>&1); then
     echo >&2
     echo "$output" >&2
     echo "footprint.sh: $key failed" >&2
@@ -51,13 +56,20 @@ for t in "${targets[@]}"; do
   measure "$t.f32" "$t"
   if [[ $t == thumbv6m-none-eabi ]]; then
     symbols=$(llvm-nm --size-sort -S -C --radix=d \
-      examples/firmware/target/thumbv6m-none-eabi/release/cardray-firmware | tail -n 12)
+      "${CARGO_TARGET_DIR:-examples/firmware/target}/thumbv6m-none-eabi/release/cardray-firmware" |
+      tail -n 12)
   fi
   measure "$t.small" PROFILE=small "$t"
   measure "$t.f64" REAL=f64 "$t"
   for d in 1 2 3 4 5 6; do
     measure "$t.depth$d" DEPTH=$d "$t"
   done
+  measure "$t.q16" REAL=q16.16 "$t"
+  measure "$t.q32" REAL=q32.32 "$t"
+  measure "$t.fastf32" MATH=fast "$t"
+  measure "$t.fastq16" REAL=q16.16 MATH=fast "$t"
+  measure "$t.lecture" SAMPLES=1 "$t" "$lecture_size" "$lecture"
+  measure "$t.lectureq16" SAMPLES=1 REAL=q16.16 "$t" "$lecture_size" "$lecture"
 done
 m4=thumbv7em-none-eabihf
 measure "$m4.libm" FEATURES=libm-sqrt "$m4"
@@ -75,7 +87,8 @@ scanline=$((3 * size))
   echo "$(rustc --version | cut -d' ' -f1-2) and $(qemu-system-arm --version | head -n 1 | sed 's/ (.*//')."
   echo "Every figure is from a run of \`examples/firmware/qemu.sh\`: the firmware renders the"
   echo "listing's scene (\`examples/scenes/minray.h\`, 5 spheres, \`listing\` constants) at"
-  echo "${size} x ${size}, and every picture below equals \`cardray render\`'s byte for byte."
+  echo "${size} x ${size} (and, in its own section, the lecture renderer's \`$lecture.toml\` at"
+  echo "${lecture_size} x ${lecture_size}), and every picture below equals \`cardray render\`'s byte for byte."
   echo
   echo "- **instructions/pixel**: guest instructions for the whole picture (rendering and"
   echo "  streaming it out) / pixels; QEMU runs with \`-icount shift=0\` and the firmware reads an"
@@ -141,6 +154,43 @@ scanline=$((3 * size))
   for t in "${targets[@]}"; do
     k=$t.f64
     echo "| \`$t\` | $(n "${fig[$k.instructions_per_pixel]%.*}") | $(n "${fig[$k.flash_bytes]}") | $(n "${fig[$k.stack_bytes]}") |"
+  done
+  echo
+  echo "## Number formats and maths (minray, ${size}², depth 3)"
+  echo
+  echo "The same scene baked in each format the host renders (\`REAL=q16.16|q32.32\`, \`MATH=fast\`:"
+  echo "\`cardray::Fast<T>\`, micromath's first guess and three Newton steps); each picture equals"
+  echo "\`cardray render --real ... --math ...\`'s. Cells: instructions/pixel, then flash and stack in bytes."
+  echo
+  echo "| target | \`f32\` | \`f32\`, fast | Q16.16 | Q16.16, fast | Q32.32 | \`f64\` |"
+  echo "|---|---:|---:|---:|---:|---:|---:|"
+  for t in "${targets[@]}"; do
+    row="| \`$t\`"
+    for k in f32 fastf32 q16 fastq16 q32 f64; do
+      row+=" | $(n "${fig[$t.$k.instructions_per_pixel]%.*}")<br>$(n "${fig[$t.$k.flash_bytes]}") / $(n "${fig[$t.$k.stack_bytes]}")"
+    done
+    echo "$row |"
+  done
+  echo
+  m0=thumbv6m-none-eabi
+  echo "On the Cortex-M0, Q16.16 costs $(n "${fig[$m0.q16.instructions_per_pixel]%.*}") instructions a pixel against"
+  echo "$(n "${fig[$m0.f32.instructions_per_pixel]%.*}") for soft-float \`f32\`, and fast maths takes it to"
+  echo "$(n "${fig[$m0.fastq16.instructions_per_pixel]%.*}"). Q32.32 costs $(n "${fig[$m0.q32.instructions_per_pixel]%.*}") and soft \`f64\`"
+  echo "$(n "${fig[$m0.f64.instructions_per_pixel]%.*}"): Q32.32's 64 x 64-bit products and 128-bit quotients are software"
+  echo "routines on a 32-bit core. Which format is accurate enough for a scene: docs/charts.md."
+  echo
+  echo "## The lecture renderer (\`examples/scenes/$lecture.toml\`, ${lecture_size}², depth 5, one ray a pixel)"
+  echo
+  echo "\`cardray::WorldRenderer\` over the baked \`World\` (8 objects, one of each primitive, three"
+  echo "with transforms; a point and a directional light; \`SAMPLES=1\`: regular sampling, one ray"
+  echo "through each pixel's centre). The firmware carries every primitive (the core's default"
+  echo "features) and the look-at camera's \`f64\` \`tan\`, so flash is larger than minray's."
+  echo
+  echo "| target | instructions/pixel | flash | RAM (data+bss) | stack | Q16.16: instructions/pixel | flash | stack |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|"
+  for t in "${targets[@]}"; do
+    k=$t.lecture q=$t.lectureq16
+    echo "| \`$t\` | $(n "${fig[$k.instructions_per_pixel]%.*}") | $(n "${fig[$k.flash_bytes]}") | ${fig[$k.ram_bytes]} | $(n "${fig[$k.stack_bytes]}") | $(n "${fig[$q.instructions_per_pixel]%.*}") | $(n "${fig[$q.flash_bytes]}") | $(n "${fig[$q.stack_bytes]}") |"
   done
   echo
   echo "## Peak stack against recursion depth (f32, ${size}², bytes)"

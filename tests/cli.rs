@@ -406,7 +406,12 @@ fn every_example_scene_bakes_to_a_generated_rust_file() {
             "--size",
             "16",
         ]);
-        assert!(out.status.success(), "{}: {}", scene.display(), stderr(&out));
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            scene.display(),
+            stderr(&out)
+        );
         let source = std::fs::read_to_string(&out_rs).unwrap();
         assert!(
             source.starts_with(cardray_host::bake::HEADER_LINE),
@@ -431,16 +436,31 @@ fn bake_takes_every_format_and_refuses_what_does_not_apply() {
     let primitives = example("primitives.toml");
     for (scene, args, ty) in [
         (minray_h(), vec!["--real", "q16.16"], "cardray::Q16_16"),
-        (minray_h(), vec!["--real", "q32.32", "--math", "fast"], "cardray::Fast<cardray::Q32_32>"),
-        (primitives.clone(), vec!["--real", "f32", "--samples", "2"], "f32"),
-        (primitives.clone(), vec!["--real", "q16.16", "--sampling", "centre"], "cardray::Q16_16"),
+        (
+            minray_h(),
+            vec!["--real", "q32.32", "--math", "fast"],
+            "cardray::Fast<cardray::Q32_32>",
+        ),
+        (
+            primitives.clone(),
+            vec!["--real", "f32", "--samples", "2"],
+            "f32",
+        ),
+        (
+            primitives.clone(),
+            vec!["--real", "q16.16", "--sampling", "centre"],
+            "cardray::Q16_16",
+        ),
     ] {
         let mut all = vec!["bake", scene.as_str(), "-o", rs.as_str(), "--size", "8"];
         all.extend(args.iter().copied());
         let out = cardray(&all);
         assert!(out.status.success(), "{all:?}: {}", stderr(&out));
         let source = std::fs::read_to_string(&out_rs).unwrap();
-        assert!(source.contains(&format!("pub type BakedReal = {ty};")), "{all:?}");
+        assert!(
+            source.contains(&format!("pub type BakedReal = {ty};")),
+            "{all:?}"
+        );
     }
     let source = std::fs::read_to_string(&out_rs).unwrap();
     assert!(source.contains("cardray::Sampling::Centre"), "{source}");
@@ -449,8 +469,16 @@ fn bake_takes_every_format_and_refuses_what_does_not_apply() {
     std::fs::remove_file(&out_rs).unwrap();
     for (scene, args, says) in [
         (minray_h(), vec!["--samples", "2"], "lecture"),
-        (primitives.clone(), vec!["--minray-variant", "card"], "minray scenes only"),
-        (primitives.clone(), vec!["--sampling", "centre", "--samples", "2"], "centre sampling"),
+        (
+            primitives.clone(),
+            vec!["--minray-variant", "card"],
+            "minray scenes only",
+        ),
+        (
+            primitives.clone(),
+            vec!["--sampling", "centre", "--samples", "2"],
+            "centre sampling",
+        ),
     ] {
         let mut all = vec!["bake", scene.as_str(), "-o", rs.as_str()];
         all.extend(args.iter().copied());
