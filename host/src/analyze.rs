@@ -329,7 +329,65 @@ impl FormatCheck {
     }
 }
 
-/// The first format (in [`Format::ALL`] order) whose exact maths meets `max_share`.
+/// A board and its configurations (format and maths) from cheapest to dearest, as measured
+/// in instructions per pixel on minray's scene at 128², depth 3 (docs/footprint.md; the
+/// charts in docs/charts.md order the lecture scene the same way).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BoardCosts {
+    /// The board's name in the report.
+    pub board: &'static str,
+    /// Cheapest first.
+    pub order: [(Format, Maths); 8],
+}
+
+/// Cortex-M0 (no FPU): Q16.16 fast 67,764, exact 75,800; f32 exact 138,894, fast 162,677;
+/// f64 exact 264,615; Q32.32 fast 278,169 (64²), f64 fast 399,362 (64²); Q32.32 exact 411,810.
+pub const CORTEX_M0: BoardCosts = BoardCosts {
+    board: "Cortex-M0 (no FPU)",
+    order: [
+        (Format::Q16_16, Maths::Fast),
+        (Format::Q16_16, Maths::Exact),
+        (Format::F32, Maths::Exact),
+        (Format::F32, Maths::Fast),
+        (Format::F64, Maths::Exact),
+        (Format::Q32_32, Maths::Fast),
+        (Format::F64, Maths::Fast),
+        (Format::Q32_32, Maths::Exact),
+    ],
+};
+
+/// Cortex-M4F (single-precision FPU): f32 exact 2,776, fast 3,725; Q16.16 fast 30,673,
+/// exact 32,970; Q32.32 fast 84,878 (64²); f64 exact 100,550, fast 150,244 (64²); Q32.32
+/// exact 168,483.
+pub const CORTEX_M4F: BoardCosts = BoardCosts {
+    board: "Cortex-M4F (f32 FPU)",
+    order: [
+        (Format::F32, Maths::Exact),
+        (Format::F32, Maths::Fast),
+        (Format::Q16_16, Maths::Fast),
+        (Format::Q16_16, Maths::Exact),
+        (Format::Q32_32, Maths::Fast),
+        (Format::F64, Maths::Exact),
+        (Format::F64, Maths::Fast),
+        (Format::Q32_32, Maths::Exact),
+    ],
+};
+
+/// The cheapest configuration on `board` whose test render meets `max_share`.
+pub fn cheapest_meeting(
+    checks: &[FormatCheck],
+    max_share: f64,
+    board: &BoardCosts,
+) -> Option<(Format, Maths)> {
+    board.order.into_iter().find(|&(f, m)| {
+        checks
+            .iter()
+            .any(|c| c.format == f && c.maths == m && c.meets(max_share))
+    })
+}
+
+/// The least precise format (in [`Format::ALL`] order: Q16.16, Q32.32, f32, f64) whose
+/// exact maths meets `max_share`: the smallest model of the numbers the scene needs.
 pub fn least_format(checks: &[FormatCheck], max_share: f64) -> Option<Format> {
     Format::ALL.into_iter().find(|&f| {
         checks
@@ -622,32 +680,27 @@ pub fn report(
     }
     match least_format(checks, args.max_error) {
         Some(f) => {
-            let fast = checks
-                .iter()
-                .any(|c| c.format == f && c.maths == Maths::Fast && c.meets(args.max_error));
             let _ = writeln!(
                 s,
-                "  least format: {}{}",
-                f.name(),
-                if fast {
-                    " (fast maths meets the bound too)"
-                } else {
-                    " (exact maths; fast maths does not meet the bound)"
-                }
+                "  least precise format that meets it: {} (exact maths)",
+                f.name()
             );
         }
         None => {
             let _ = writeln!(s, "  least format: none meets the bound");
         }
     }
-    let f32_meets = checks
-        .iter()
-        .any(|c| c.format == Format::F32 && c.maths == Maths::Exact && c.meets(args.max_error));
+    for board in [CORTEX_M0, CORTEX_M4F] {
+        let pick = match cheapest_meeting(checks, args.max_error, &board) {
+            Some((f, m)) => format!("{} {} maths", f.name(), m.name()),
+            None => "none meets the bound".to_owned(),
+        };
+        let _ = writeln!(s, "  cheapest on a {}: {pick}", board.board);
+    }
     let _ = writeln!(
         s,
-        "  (order of cost on an FPU-less part such as the Cortex-M0; on a part with a \
-         single-precision FPU such as the M4F, f32 is cheapest: it {} the bound)",
-        if f32_meets { "meets" } else { "does not meet" }
+        "  (boards' cost orders as measured on minray's scene, docs/footprint.md and \
+         docs/charts.md)"
     );
     let _ = writeln!(s, "\ncapacities:");
     for (what, n) in &req.capacities {
@@ -881,6 +934,25 @@ mod tests {
         assert_eq!(least_format(&checks, 0.001), Some(Format::F32));
         assert_eq!(least_format(&checks, 0.02), Some(Format::Q32_32));
         assert_eq!(least_format(&checks[..3], 0.001), None);
+        // On the M0 fast Q16.16 (which meets the bound) is cheapest; on the M4F f32.
+        assert_eq!(
+            cheapest_meeting(&checks, 0.001, &CORTEX_M0),
+            Some((Format::Q16_16, Maths::Fast))
+        );
+        assert_eq!(
+            cheapest_meeting(&checks, 0.001, &CORTEX_M4F),
+            Some((Format::F32, Maths::Exact))
+        );
+        // Without them: the M0 takes f64 before Q32.32 (measured dearer there).
+        let rest = [checks[2].clone(), checks[4].clone()];
+        assert_eq!(
+            cheapest_meeting(&rest, 0.02, &CORTEX_M0),
+            Some((Format::F64, Maths::Exact))
+        );
+        assert_eq!(
+            cheapest_meeting(&rest, 0.001, &CORTEX_M4F),
+            Some((Format::F64, Maths::Exact))
+        );
     }
 
     #[test]
