@@ -250,6 +250,7 @@ macro_rules! const_constructors {
                     }
                     r += 1;
                 }
+                // The unscaled entries again, for the local-to-world map below.
                 let [[a, b, c, _], [d, e, f, _], [g, h, i, _]] = m;
                 // Local-space rays square coordinates up to (inverse entry * world extent):
                 // an inverse entry above 2^(bias/2 - 16) (2^47 for f32, 2^495 for f64) would
