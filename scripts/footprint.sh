@@ -72,6 +72,15 @@ for t in "${targets[@]}"; do
   measure "$t.lectureq16" SAMPLES=1 REAL=q16.16 "$t" "$lecture_size" "$lecture"
 done
 m4=thumbv7em-none-eabihf
+# Only the scene's primitives (qemu.sh's default) against all of them (ALL_SHAPES=1).
+declare -A slim_env=([whitted]=SAMPLING=centre [cornell]=SAMPLES=1)
+declare -A slim_shapes=([whitted]="spheres, a plane" [cornell]="boxes, polygons")
+for t in thumbv6m-none-eabi "$m4"; do
+  for s in whitted cornell; do
+    measure "$t.$s.own" "${slim_env[$s]}" "$t" "$lecture_size" "$s"
+    measure "$t.$s.all" "${slim_env[$s]}" ALL_SHAPES=1 "$t" "$lecture_size" "$s"
+  done
+done
 measure "$m4.libm" FEATURES=libm-sqrt "$m4"
 measure "$m4.card" VARIANT=card "$m4"
 measure "$m4.card1" VARIANT=card DEPTH=1 "$m4"
@@ -192,14 +201,29 @@ scanline=$((3 * size))
   echo
   echo "\`cardray::WorldRenderer\` over the baked \`World\` (8 objects, one of each primitive, three"
   echo "with transforms; a point and a directional light; \`SAMPLES=1\`: regular sampling, one ray"
-  echo "through each pixel's centre). The firmware carries every primitive (the core's default"
-  echo "features) and the look-at camera's \`f64\` \`tan\`, so flash is larger than minray's."
+  echo "through each pixel's centre). The scene uses every primitive, so the firmware carries"
+  echo "them all, and the look-at camera's \`f64\` \`tan\`: flash is larger than minray's."
   echo
   echo "| target | instructions/pixel | flash | RAM (data+bss) | stack | Q16.16: instructions/pixel | flash | stack |"
   echo "|---|---:|---:|---:|---:|---:|---:|---:|"
   for t in "${targets[@]}"; do
     k=$t.lecture q=$t.lectureq16
     echo "| \`$t\` | $(n "${fig[$k.instructions_per_pixel]%.*}") | $(n "${fig[$k.flash_bytes]}") | ${fig[$k.ram_bytes]} | $(n "${fig[$k.stack_bytes]}") | $(n "${fig[$q.instructions_per_pixel]%.*}") | $(n "${fig[$q.flash_bytes]}") | $(n "${fig[$q.stack_bytes]}") |"
+  done
+  echo
+  echo "## Only the scene's primitives (f32, ${lecture_size}²)"
+  echo
+  echo "\`qemu.sh\` builds the firmware with \`--no-default-features\` and only the core's \`shape-*\`"
+  echo "features the scene uses (\`cardray analyze --features-only SCENE\`); \`ALL_SHAPES=1\` builds"
+  echo "every primitive in, as a plain \`cargo build\` does. Same pictures either way."
+  echo
+  echo "| target | scene (primitives) | flash, every primitive | flash, the scene's | saved | instructions/pixel, every / the scene's |"
+  echo "|---|---|---:|---:|---:|---:|"
+  for t in thumbv6m-none-eabi "$m4"; do
+    for s in whitted cornell; do
+      a=$t.$s.all o=$t.$s.own
+      echo "| \`$t\` | \`$s.toml\` (${slim_shapes[$s]}) | $(n "${fig[$a.flash_bytes]}") | $(n "${fig[$o.flash_bytes]}") | $(n $((fig[$a.flash_bytes] - fig[$o.flash_bytes]))) | $(n "${fig[$a.instructions_per_pixel]%.*}") / $(n "${fig[$o.instructions_per_pixel]%.*}") |"
+    done
   done
   echo
   echo "## Peak stack against recursion depth (f32, ${size}², bytes)"

@@ -488,3 +488,43 @@ fn bake_takes_every_format_and_refuses_what_does_not_apply() {
         assert!(!out_rs.exists());
     }
 }
+
+/// What `examples/firmware/qemu.sh` builds the firmware with: only the scene's primitives.
+#[test]
+fn analyze_prints_the_shape_features_a_scene_needs() {
+    let features = |scene: String| {
+        let out = cardray(&["analyze", "--features-only", &scene]);
+        assert!(out.status.success(), "{scene}: {}", stderr(&out));
+        String::from_utf8(out.stdout).unwrap()
+    };
+    assert_eq!(
+        features(example("cornell.toml")),
+        "shape-box,shape-polygon\n"
+    );
+    assert_eq!(features(example("whitted.toml")), "\n");
+    assert_eq!(features(minray_h()), "\n");
+}
+
+/// f64's default arithmetic is the original's; far from the eye it acnes, and render says so.
+#[test]
+fn render_recommends_the_robust_strategy_for_far_scenes() {
+    let dir = tempfile::tempdir().unwrap();
+    let far = scene(
+        dir.path(),
+        "far.h",
+        "#define DEPTH 2\n#define SIZE 8\n#define AOV 25\n#define NSPHERE 2\n\
+         AMBIENT = {.1, .1, .1};\nSPHERE = { 0., 2000., 0., 1., 1., 1., 9., .5, .2, 0., 0., 1.,\n\
+         0., -6., 15., 1., 1., 1., 1000., 0., 0., 0., .6, 1. };\n",
+    );
+    let ppm = dir.path().join("far.ppm");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["render", path_str(&far), "-o", path_str(&ppm)];
+        args.extend_from_slice(extra);
+        let out = cardray(&args);
+        assert!(out.status.success(), "{}", stderr(&out));
+        stderr(&out)
+    };
+    assert!(run(&[]).contains("--hit-strategy robust"));
+    assert!(!run(&["--hit-strategy", "robust"]).contains("note:"));
+    assert!(!run(&["--real", "f32"]).contains("note:"));
+}

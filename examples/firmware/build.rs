@@ -24,6 +24,7 @@ use std::path::{Path, PathBuf};
 
 use cardray::MinrayVariant;
 use cardray_host::bake::{BakeChoices, BakeMath, BakeReal, SamplingChoice, bake_scene};
+use cardray_host::scene_file::AnyScene;
 
 /// The QEMU board each target runs on, and its memory map in `memory/`.
 fn board(target: &str) -> Option<&'static str> {
@@ -131,6 +132,7 @@ fn run() -> Result<(), String> {
         seed: parsed("CARDRAY_SEED")?,
     };
     let file = cardray_host::scene_file::load_any(&scene_path).map_err(|e| e.to_string())?;
+    check_shapes(&file, &scene_path)?;
     let source = bake_scene(&file, &choices)?;
     std::fs::write(out.join("scene.rs"), source).map_err(|e| e.to_string())?;
     let name = scene_path
@@ -138,4 +140,31 @@ fn run() -> Result<(), String> {
         .map_or_else(|| scene.clone(), |n| n.to_string_lossy().into_owned());
     println!("cargo:rustc-env=CARDRAY_SCENE_NAME={name}");
     Ok(())
+}
+
+/// The primitives the scene uses must be compiled in (the firmware's `shape-*` features);
+/// `qemu.sh` passes exactly these, a plain `cargo build` all of them.
+fn check_shapes(file: &AnyScene, path: &Path) -> Result<(), String> {
+    let AnyScene::World(world) = file else {
+        return Ok(()); // minray's renderer needs none of them
+    };
+    let needed = cardray_host::analyze::world_requirements(world).cargo_features();
+    let missing: Vec<&str> = needed
+        .iter()
+        .copied()
+        .filter(|f| {
+            let var = format!("CARGO_FEATURE_{}", f.to_uppercase().replace('-', "_"));
+            env::var_os(var).is_none()
+        })
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "{} uses primitives this build leaves out ({}): build with --features {} \
+         (or the default features)",
+        path.display(),
+        missing.join(", "),
+        needed.join(",")
+    ))
 }

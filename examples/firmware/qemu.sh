@@ -18,7 +18,7 @@
 # (minray scenes: card or listing; default: the scene's, else listing), SAMPLING, SAMPLES
 # and SEED (lecture scenes: centre, regular, jittered or adaptive; rays per axis; random
 # seed; default: the scene's), FEATURES (more cargo features of the firmware: panic-never,
-# libm-sqrt), PROFILE (release, the default, for speed, or small, opt-level s),
+# libm-sqrt), ALL_SHAPES=1 (compile in every primitive, not only the scene's), PROFILE (release, the default, for speed, or small, opt-level s),
 # TIMEOUT (seconds for the QEMU run, default 600), QUIET=1 (no build output), HOST_PROFILE
 # (cargo profile of the host `cardray` it compares with; default dev, which `cargo test`
 # has already built: floating-point results do not depend on the optimisation level).
@@ -82,8 +82,21 @@ host_ppm=$out_dir/$name.host.ppm
 
 quiet=()
 [[ -n ${QUIET:-} ]] && quiet=(--quiet)
-feature_args=()
-[[ -n $features ]] && feature_args=(--features "$features")
+host_profile=()
+[[ ${HOST_PROFILE:-dev} != dev ]] && host_profile=(--profile "$HOST_PROFILE")
+# Only the primitives the scene uses are compiled in (the core's shape-* features, from
+# `cardray analyze --features-only`); ALL_SHAPES=1 keeps the default, every primitive.
+if [[ -n ${ALL_SHAPES:-} ]]; then
+  shapes=all
+  feature_args=()
+else
+  shapes=$(cd "$root" && cargo run --quiet "${host_profile[@]}" -p cardray-host -- \
+    analyze --features-only "$scene_path")
+  features=$shapes${shapes:+${features:+,}}$features
+  feature_args=(--no-default-features)
+  shapes=${shapes:-none}
+fi
+[[ -n $features ]] && feature_args+=(--features "$features")
 
 export CARDRAY_SCENE=$scene_path CARDRAY_SIZE=$size CARDRAY_HEIGHT=$height
 export CARDRAY_REAL=$real CARDRAY_MATH=$math
@@ -114,6 +127,7 @@ fi
 echo "size: $size${height:+ x $height}"
 echo "math: $math"
 echo "profile: $profile"
+echo "shape_features: $shapes"
 grep -E "^[a-z_]+: " "$log"
 size_tool=$(command -v llvm-size || command -v rust-size || true)
 if [[ -z $size_tool ]]; then
@@ -139,8 +153,6 @@ fi
 [[ -n $sampling ]] && render_args+=(--sampling "$sampling")
 [[ -n $samples ]] && render_args+=(--samples "$samples")
 [[ -n $seed ]] && render_args+=(--seed "$seed")
-host_profile=()
-[[ ${HOST_PROFILE:-dev} != dev ]] && host_profile=(--profile "$HOST_PROFILE")
 (cd "$root" && cargo run "${quiet[@]}" "${host_profile[@]}" -p cardray-host -- "${render_args[@]}")
 if cmp -s "$ppm" "$host_ppm"; then
   echo "matches_host: yes"

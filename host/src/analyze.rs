@@ -45,6 +45,11 @@ pub struct AnalyzeArgs {
     #[arg(long, value_name = "N", default_value_t = 64,
           value_parser = clap::value_parser!(u32).range(1..=4096))]
     pub size: u32,
+    /// Print only the core's `shape-*` cargo features the scene needs, comma-separated (an
+    /// empty line for a scene of spheres and planes), and render nothing: what
+    /// `examples/firmware/qemu.sh` builds the firmware with.
+    #[arg(long)]
+    pub features_only: bool,
 }
 
 /// The cargo features of `cardray-core` that gate primitives (sphere and plane are always
@@ -806,6 +811,10 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), String> {
             (world_requirements(file), ChartScene::World(file))
         }
     };
+    if args.features_only {
+        println!("{}", req.cargo_features().join(","));
+        return Ok(());
+    }
     let checks = check_formats(scene, args.size, args.levels);
     let footprint = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/footprint.md");
     let text = std::fs::read_to_string(footprint).unwrap_or_default();
