@@ -158,8 +158,8 @@ impl<'s, R: Real> ClassicTracer<'s, R> {
         };
         let outside = leave(normal);
 
-        // A surface with kd = 0 (minray's lights) adds kd * light = +-0 to a sum that is not
-        // -0, which changes nothing: its shadow rays are not traced. (`light` is finite:
+        // A surface with kd = 0 (a pure mirror or glass) adds kd * light = +-0 to a sum that
+        // is not -0, which changes nothing: its shadow rays are not traced. (`light` is finite:
         // Scene::validate bounds the sum; see `SceneError::LightTooBright`.)
         let inner = if m.diffuse == R::ZERO {
             glow
