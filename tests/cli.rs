@@ -188,9 +188,10 @@ fn sink_failure_mid_render_is_an_error_not_a_panic() {
     let file =
         cardray_host::scene_file::parse_minray_header(Path::new("minray.h"), &scene_text).unwrap();
     let scene = file.scene();
-    let settings = cardray::RenderSettings::square::<f64>(8, 3, cardray::MinrayVariant::Listing);
+    let settings =
+        cardray::minray::Settings::square::<f64>(8, 3, cardray::minray::Variant::Listing);
     let mut row = [cardray::Rgb8::default(); 8];
-    let err = cardray::render(&scene, &settings, &mut row, &mut writer).unwrap_err();
+    let err = cardray::minray::render(&scene, &settings, &mut row, &mut writer).unwrap_err();
     assert!(
         matches!(err, cardray::RenderError::Sink { row: 0, .. }),
         "{err}"
@@ -420,8 +421,8 @@ fn every_example_scene_bakes_to_a_generated_rust_file() {
         );
         assert!(source.contains("pub const WIDTH: u32 = 16;"), "{source}");
         assert!(source.contains("pub fn renderer() -> Result<BakedRenderer"));
-        let lecture = source.contains("cardray::WorldRenderer::new(&WORLD, &SETTINGS)");
-        let minray = source.contains("cardray::Renderer::with_focal_length(&SCENE");
+        let lecture = source.contains("cardray::whitted::Renderer::new(&WORLD, &SETTINGS)");
+        let minray = source.contains("cardray::minray::Renderer::with_focal_length(&SCENE");
         assert!(lecture != minray, "{}: one renderer", scene.display());
         baked += 1;
     }
@@ -463,7 +464,10 @@ fn bake_takes_every_format_and_refuses_what_does_not_apply() {
         );
     }
     let source = std::fs::read_to_string(&out_rs).unwrap();
-    assert!(source.contains("cardray::Sampling::Centre"), "{source}");
+    assert!(
+        source.contains("cardray::whitted::Sampling::Centre"),
+        "{source}"
+    );
     assert!(source.contains("cardray::Q16_16::from_bits("));
 
     std::fs::remove_file(&out_rs).unwrap();

@@ -1,11 +1,11 @@
-//! The embedded-graphics adapter (`cardray::DrawTargetSink`, core feature
+//! The embedded-graphics adapter (`cardray::output::DrawTargetSink`, core feature
 //! `embedded-graphics`) draws the same picture as the PPM path, pixel for pixel: into
 //! embedded-graphics' own `MockDisplay`, and into a 160 x 128 frame buffer that, like a
 //! display driver, implements the `fill_contiguous` fast path.
 
 use std::path::Path;
 
-use cardray::{DrawTargetSink, MinrayVariant, RenderSettings, Renderer, Rgb8, Scene, Sphere, Vec3};
+use cardray::{Rgb8, Vec3, minray, output};
 use cardray_host::output::{PictureFormat, PictureWriter, read_ppm};
 use cardray_host::scene_file::{self, SceneFile};
 use embedded_graphics::mock_display::MockDisplay;
@@ -18,19 +18,20 @@ fn minray() -> SceneFile {
     scene_file::load(&path).unwrap()
 }
 
-fn settings(width: u32, height: u32) -> RenderSettings {
-    RenderSettings {
+fn settings(width: u32, height: u32) -> minray::Settings {
+    minray::Settings {
         width,
         height,
-        ..RenderSettings::square::<f32>(0, 3, MinrayVariant::Listing)
+        ..minray::Settings::square::<f32>(0, 3, minray::Variant::Listing)
     }
 }
 
 /// Renders the scene in f32 through the host's PPM writer and returns the pixel bytes.
-fn ppm_pixels(file: &SceneFile, settings: &RenderSettings) -> Vec<u8> {
-    let spheres: Vec<Sphere<f32>> = file.spheres.iter().map(Sphere::from_f64).collect();
-    let scene = Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
-    let renderer = Renderer::new(&scene, settings).unwrap();
+fn ppm_pixels(file: &SceneFile, settings: &minray::Settings) -> Vec<u8> {
+    let spheres: Vec<minray::Sphere<f32>> =
+        file.spheres.iter().map(minray::Sphere::from_f64).collect();
+    let scene = minray::Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
+    let renderer = minray::Renderer::new(&scene, settings).unwrap();
     let format = PictureFormat::Ppm { ascii: false };
     let mut writer =
         PictureWriter::new(Vec::new(), format, settings.width, settings.height).unwrap();
@@ -42,16 +43,17 @@ fn ppm_pixels(file: &SceneFile, settings: &RenderSettings) -> Vec<u8> {
     pixels.to_vec()
 }
 
-/// Renders the same scene through `DrawTargetSink` into `display`.
-fn draw<D>(file: &SceneFile, settings: &RenderSettings, sink: DrawTargetSink<'_, D>)
+/// Renders the same scene through `output::DrawTargetSink` into `display`.
+fn draw<D>(file: &SceneFile, settings: &minray::Settings, sink: output::DrawTargetSink<'_, D>)
 where
     D: DrawTarget,
-    D::Color: cardray::FromRgb8,
+    D::Color: cardray::output::FromRgb8,
     D::Error: std::fmt::Debug,
 {
-    let spheres: Vec<Sphere<f32>> = file.spheres.iter().map(Sphere::from_f64).collect();
-    let scene = Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
-    let renderer = Renderer::new(&scene, settings).unwrap();
+    let spheres: Vec<minray::Sphere<f32>> =
+        file.spheres.iter().map(minray::Sphere::from_f64).collect();
+    let scene = minray::Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
+    let renderer = minray::Renderer::new(&scene, settings).unwrap();
     let mut row = vec![Rgb8::default(); settings.width as usize];
     let mut sink = sink;
     renderer.render(&mut row, &mut sink).unwrap();
@@ -135,7 +137,7 @@ fn mock_display_rgb888_equals_the_ppm_pixel_for_pixel() {
     let settings = settings(64, 48);
     let ppm = ppm_pixels(&file, &settings);
     let mut display = MockDisplay::<Rgb888>::new();
-    draw(&file, &settings, DrawTargetSink::new(&mut display));
+    draw(&file, &settings, output::DrawTargetSink::new(&mut display));
     for y in 0..48 {
         for x in 0..64 {
             let i = (y * 64 + x) as usize * 3;
@@ -162,7 +164,7 @@ fn a_160x128_display_gets_one_fill_per_row_in_rgb888_and_rgb565() {
     };
 
     let mut fb = Framebuffer::<Rgb888>::new(160, 128);
-    draw(&file, &settings, DrawTargetSink::new(&mut fb));
+    draw(&file, &settings, output::DrawTargetSink::new(&mut fb));
     assert_eq!((fb.fills, fb.single_pixels), (128, 0));
     for y in 0..128 {
         for x in 0..160 {
@@ -174,7 +176,7 @@ fn a_160x128_display_gets_one_fill_per_row_in_rgb888_and_rgb565() {
     // Rgb565 without dithering: each channel rounded to nearest, as embedded-graphics'
     // own Rgb888 -> Rgb565 conversion does.
     let mut fb = Framebuffer::<Rgb565>::new(160, 128);
-    draw(&file, &settings, DrawTargetSink::new(&mut fb));
+    draw(&file, &settings, output::DrawTargetSink::new(&mut fb));
     assert_eq!(fb.fills, 128);
     for y in 0..128 {
         for x in 0..160 {
@@ -194,13 +196,21 @@ fn dithered_rgb565_is_deterministic_and_close_to_the_picture() {
     let settings = settings(160, 128);
     let ppm = ppm_pixels(&file, &settings);
     let mut first = Framebuffer::<Rgb565>::new(160, 128);
-    draw(&file, &settings, DrawTargetSink::new(&mut first).dithered());
+    draw(
+        &file,
+        &settings,
+        output::DrawTargetSink::new(&mut first).dithered(),
+    );
     let mut again = Framebuffer::<Rgb565>::new(160, 128);
-    draw(&file, &settings, DrawTargetSink::new(&mut again).dithered());
+    draw(
+        &file,
+        &settings,
+        output::DrawTargetSink::new(&mut again).dithered(),
+    );
     assert_eq!(first.pixels, again.pixels);
     let plain = {
         let mut fb = Framebuffer::<Rgb565>::new(160, 128);
-        draw(&file, &settings, DrawTargetSink::new(&mut fb));
+        draw(&file, &settings, output::DrawTargetSink::new(&mut fb));
         fb.pixels
     };
     assert_ne!(first.pixels, plain, "dithering changed nothing");
@@ -233,19 +243,20 @@ fn an_offset_picture_lands_at_its_origin_and_a_too_small_display_is_an_error() {
     draw(
         &file,
         &settings,
-        DrawTargetSink::new(&mut fb).at(Point::new(100, 50)),
+        output::DrawTargetSink::new(&mut fb).at(Point::new(100, 50)),
     );
     let (r, g, b) = (ppm[0], ppm[1], ppm[2]);
     assert_eq!(fb.at(100, 50), Rgb888::new(r, g, b));
     assert_eq!(fb.at(99, 50), Rgb888::default());
 
     // The display's error stops the render at the first row that does not fit.
-    let spheres: Vec<Sphere<f32>> = file.spheres.iter().map(Sphere::from_f64).collect();
-    let scene = Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
-    let renderer = Renderer::new(&scene, &settings).unwrap();
+    let spheres: Vec<minray::Sphere<f32>> =
+        file.spheres.iter().map(minray::Sphere::from_f64).collect();
+    let scene = minray::Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
+    let renderer = minray::Renderer::new(&scene, &settings).unwrap();
     let mut small = Framebuffer::<Rgb888>::new(16, 4);
     let mut row = vec![Rgb8::default(); 16];
-    let result = renderer.render(&mut row, &mut DrawTargetSink::new(&mut small));
+    let result = renderer.render(&mut row, &mut output::DrawTargetSink::new(&mut small));
     assert!(
         matches!(result, Err(cardray::RenderError::Sink { row: 4, .. })),
         "{result:?}"

@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use cardray::{HitStrategy, MinrayVariant, Real, RenderSettings, Renderer, Rgb8, Scene, Sphere};
+use cardray::{Real, Rgb8, minray};
 use cardray_host::scene_file::{self, SceneFile};
 
 fn shared() -> PathBuf {
@@ -42,7 +42,7 @@ fn work_dir() -> &'static Path {
 }
 
 /// Compiles the oracle for `header` and runs it, returning its P6 pixel bytes.
-fn oracle(header: &Path, variant: MinrayVariant, size: u32) -> Vec<u8> {
+fn oracle(header: &Path, variant: minray::Variant, size: u32) -> Vec<u8> {
     let name = format!(
         "oracle-{}-{}-{size}",
         header.file_stem().unwrap().to_string_lossy(),
@@ -54,7 +54,7 @@ fn oracle(header: &Path, variant: MinrayVariant, size: u32) -> Vec<u8> {
     cc.args(["-O2", "-ffp-contract=off"])
         .arg(format!("-DSCENE=\"{}\"", header.display()))
         .arg(format!("-DSIZE_OVERRIDE={size}"));
-    if variant == MinrayVariant::Card {
+    if variant == minray::Variant::Card {
         cc.arg("-DVARIANT_CARD");
     }
     let status = cc
@@ -75,23 +75,24 @@ fn oracle(header: &Path, variant: MinrayVariant, size: u32) -> Vec<u8> {
 fn cardray<R: Real>(
     file: &SceneFile,
     size: u32,
-    variant: MinrayVariant,
-    hits: HitStrategy,
+    variant: minray::Variant,
+    hits: minray::HitStrategy,
 ) -> Vec<u8> {
-    let spheres: Vec<Sphere<R>> = file.spheres.iter().map(Sphere::from_f64).collect();
-    let scene = Scene::new(
+    let spheres: Vec<minray::Sphere<R>> =
+        file.spheres.iter().map(minray::Sphere::from_f64).collect();
+    let scene = minray::Scene::new(
         &spheres,
         cardray::Vec3::from_f64(file.ambient),
         file.aov_degrees,
     );
-    let settings = RenderSettings {
+    let settings = minray::Settings {
         width: size,
         height: size,
         depth: file.depth,
         variant,
         hit_strategy: hits,
     };
-    let renderer = Renderer::new(&scene, &settings).expect("valid scene");
+    let renderer = minray::Renderer::new(&scene, &settings).expect("valid scene");
     let mut row = vec![Rgb8::default(); size as usize];
     let mut pixels = Vec::with_capacity(size as usize * size as usize * 3);
     for y in 0..size {
@@ -131,9 +132,9 @@ fn first_difference(a: &[u8], b: &[u8], size: u32) -> String {
     }
 }
 
-fn assert_identical_to_oracle(header: &Path, size: u32, variant: MinrayVariant) {
+fn assert_identical_to_oracle(header: &Path, size: u32, variant: minray::Variant) {
     let file = load(header);
-    let ours = cardray::<f64>(&file, size, variant, HitStrategy::Original);
+    let ours = cardray::<f64>(&file, size, variant, minray::HitStrategy::Original);
     let theirs = oracle(header, variant, size);
     let (max, n) = compare(&ours, &theirs);
     assert!(
@@ -155,7 +156,12 @@ fn heckbert_1987_picture_within_one() {
     assert_eq!(&numbers[..2], &[32, 32]);
     let reference: Vec<u8> = numbers[2..].iter().map(|&v| v as u8).collect();
     let file = load(&repo().join("examples/scenes/minray.h"));
-    let ours = cardray::<f64>(&file, 32, MinrayVariant::Card, HitStrategy::Original);
+    let ours = cardray::<f64>(
+        &file,
+        32,
+        minray::Variant::Card,
+        minray::HitStrategy::Original,
+    );
     let (max, n) = compare(&ours, &reference);
     assert!(max <= 1, "max difference {max}");
     // The oracle's own figure (NOTES.md): 1120 of 3072 channels are 1 off. Matching it
@@ -168,7 +174,7 @@ fn listing_512_is_byte_identical_to_the_original() {
     assert_identical_to_oracle(
         &repo().join("examples/scenes/minray.h"),
         512,
-        MinrayVariant::Listing,
+        minray::Variant::Listing,
     );
 }
 
@@ -177,12 +183,12 @@ fn card_constants_match_the_oracle() {
     assert_identical_to_oracle(
         &repo().join("examples/scenes/minray.h"),
         32,
-        MinrayVariant::Card,
+        minray::Variant::Card,
     );
     assert_identical_to_oracle(
         &repo().join("examples/scenes/minray.h"),
         128,
-        MinrayVariant::Card,
+        minray::Variant::Card,
     );
 }
 
@@ -292,7 +298,7 @@ fn own_scenes() -> Vec<(PathBuf, u32)> {
 #[test]
 fn own_scenes_are_byte_identical_to_the_original() {
     for (path, size) in own_scenes() {
-        for variant in [MinrayVariant::Card, MinrayVariant::Listing] {
+        for variant in [minray::Variant::Card, minray::Variant::Listing] {
             assert_identical_to_oracle(&path, size, variant);
         }
     }
@@ -311,15 +317,15 @@ fn angles_of_view_where_maths_libraries_disagree() {
         let changed = text.replace("#define AOV 25", &format!("#define AOV {aov}"));
         let h = work_dir().join(format!("minray-aov-{aov}.h"));
         std::fs::write(&h, changed).unwrap();
-        assert_identical_to_oracle(&h, 64, MinrayVariant::Listing);
+        assert_identical_to_oracle(&h, 64, minray::Variant::Listing);
     }
 }
 
 /// The f32 figures for test1's scene at 512 x 512: (largest difference, pixels with any
 /// channel off by more than 2).
-fn f32_against_f64(variant: MinrayVariant, hits: HitStrategy) -> (u8, usize) {
+fn f32_against_f64(variant: minray::Variant, hits: minray::HitStrategy) -> (u8, usize) {
     let file = load(&repo().join("examples/scenes/minray.h"));
-    let wide = cardray::<f64>(&file, 512, variant, HitStrategy::Original);
+    let wide = cardray::<f64>(&file, 512, variant, minray::HitStrategy::Original);
     let narrow = cardray::<f32>(&file, 512, variant, hits);
     let off = wide
         .chunks(3)
@@ -335,7 +341,7 @@ fn f32_with_robust_hits_stays_within_two_of_f64() {
     // test1's scene (the card's constants): the bound, 99.9 % of pixels within 2.
     // Measured 2026-12-12: 10 of 262144 pixels off by more than 2 (largest 29), all on
     // silhouette and shadow edges.
-    let (max, off) = f32_against_f64(MinrayVariant::Card, HitStrategy::Robust);
+    let (max, off) = f32_against_f64(minray::Variant::Card, minray::HitStrategy::Robust);
     eprintln!("f32 robust, card: max {max}, {off} of {PIXELS} pixels off by more than 2");
     assert!(
         off * 1000 <= PIXELS,
@@ -351,7 +357,7 @@ fn f32_in_the_listing_constants_is_bounded_by_its_sky() {
     // decision differs between f32 and f64 on a few percent of the pixels, in regions seen
     // through two bounces. Measured 2026-12-12: 10129 pixels (3.9 %) off by more than 2 at
     // depth 3; 2581 at depth 2. The bound guards against anything worse creeping in.
-    let (max, off) = f32_against_f64(MinrayVariant::Listing, HitStrategy::Robust);
+    let (max, off) = f32_against_f64(minray::Variant::Listing, minray::HitStrategy::Robust);
     eprintln!("f32 robust, listing: max {max}, {off} of {PIXELS} pixels off by more than 2");
     assert!(
         off * 100 <= PIXELS * 5,
@@ -364,8 +370,8 @@ fn f32_with_the_original_arithmetic_gets_shadow_acne() {
     // The tests above can fail: the listing's own arithmetic in f32 does. Measured
     // 2026-12-12: card 109914 pixels (42 %) off by more than 2, largest 191; listing 73968
     // (28 %), largest 191.
-    for variant in [MinrayVariant::Card, MinrayVariant::Listing] {
-        let (max, off) = f32_against_f64(variant, HitStrategy::Original);
+    for variant in [minray::Variant::Card, minray::Variant::Listing] {
+        let (max, off) = f32_against_f64(variant, minray::HitStrategy::Original);
         eprintln!(
             "f32 original, {}: max {max}, {off} pixels off by more than 2",
             variant.name()
@@ -389,7 +395,7 @@ fn correctly_rounded_tan_agrees_with_the_c_library() {
     let mut disagree = Vec::new();
     for tenth in 1..1800 {
         let aov = f64::from(tenth) / 10.0;
-        let camera = cardray::MinrayCamera::<f64>::new(2, 2, aov).unwrap();
+        let camera = cardray::minray::Camera::<f64>::new(2, 2, aov).unwrap();
         let c_library = 1.0 / (aov / 114.591_559_026_1).tan();
         if camera.focal_length() != c_library {
             disagree.push(aov);

@@ -25,7 +25,7 @@
 
 use std::path::{Path, PathBuf};
 
-use cardray::{PixelRenderer, Real, Rgb8, Sampling, WorldRenderer, WorldSettings};
+use cardray::{PixelRenderer, Real, Rgb8, whitted};
 use cardray_host::parallel::{Threads, render_pixels};
 use cardray_host::scene_file::{self, AnyScene, WorldFile};
 
@@ -57,31 +57,35 @@ fn load(name: &str) -> WorldFile {
 }
 
 /// The scene's settings, made small and cheap.
-fn small(file: &WorldFile) -> WorldSettings {
+fn small(file: &WorldFile) -> whitted::Settings {
     let mut s = file.settings;
     let height =
         (u64::from(WIDTH) * u64::from(s.height) + u64::from(s.width) / 2) / u64::from(s.width);
     s.height = u32::try_from(height).unwrap().max(1);
     s.width = WIDTH;
     s.sampling = match s.sampling {
-        Sampling::Regular { n } => Sampling::Regular { n: n.min(2) },
-        Sampling::Jittered { n } => Sampling::Jittered { n: n.min(2) },
-        Sampling::Adaptive {
+        whitted::Sampling::Regular { n } => whitted::Sampling::Regular { n: n.min(2) },
+        whitted::Sampling::Jittered { n } => whitted::Sampling::Jittered { n: n.min(2) },
+        whitted::Sampling::Adaptive {
             threshold,
             max_depth,
-        } => Sampling::Adaptive {
+        } => whitted::Sampling::Adaptive {
             threshold,
             max_depth: max_depth.min(2),
         },
-        Sampling::Centre => Sampling::Centre,
+        whitted::Sampling::Centre => whitted::Sampling::Centre,
     };
     s
 }
 
 /// The picture as RGB bytes, rendered on `threads` threads.
-fn render<R: Real + Sync>(file: &WorldFile, settings: &WorldSettings, threads: Threads) -> Vec<u8> {
+fn render<R: Real + Sync>(
+    file: &WorldFile,
+    settings: &whitted::Settings,
+    threads: Threads,
+) -> Vec<u8> {
     file.data::<R>().with_world(|world| {
-        let renderer = WorldRenderer::new(world, settings).expect("the scene renders");
+        let renderer = whitted::Renderer::new(world, settings).expect("the scene renders");
         let (pixels, stats) = render_pixels(&renderer, threads);
         assert_eq!(stats.pixels, u64::from(settings.width * settings.height));
         bytes(&pixels)
@@ -96,7 +100,7 @@ fn golden_path(name: &str) -> PathBuf {
     repo().join(format!("tests/golden/{name}.png"))
 }
 
-fn save_png(path: &Path, settings: &WorldSettings, rgb: &[u8]) {
+fn save_png(path: &Path, settings: &whitted::Settings, rgb: &[u8]) {
     std::fs::create_dir_all(path.parent().unwrap()).unwrap();
     image::save_buffer(
         path,
@@ -238,7 +242,7 @@ fn same_bytes_for_any_thread_count_and_order() {
             );
         }
         let reversed = file.data::<f64>().with_world(|world| {
-            let renderer = WorldRenderer::new(world, &settings).unwrap();
+            let renderer = whitted::Renderer::new(world, &settings).unwrap();
             let (w, h) = (renderer.width(), renderer.height());
             let mut pixels = vec![Rgb8::default(); (w * h) as usize];
             for y in (0..h).rev() {

@@ -2,11 +2,7 @@
 
 use core::fmt;
 
-/// The names of a minray sphere's twelve numbers, in the listing's order; a
-/// [`SceneError`] names a field by its index here.
-pub const SPHERE_FIELDS: [&str; 12] = [
-    "x", "y", "z", "red", "green", "blue", "radius", "kd", "ks", "kt", "kl", "ir",
-];
+use crate::minray::SPHERE_FIELDS;
 
 /// A scene or render setting the renderer refuses, found before any pixel is computed.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,23 +1,26 @@
 //! # cardray: the business-card ray tracer, done properly
 //!
-//! A `no_std`, heap-free ray tracer core. This release implements Paul Heckbert's *minray*
-//! (1987): spheres, an ambient colour, lights that are spheres, mirror reflection and
-//! refraction to a fixed depth. In `f64` with [`HitStrategy::Original`] its pictures equal
-//! the original C program's byte for byte, for either of minray's constant sets
-//! ([`MinrayVariant`]).
+//! A `no_std`, heap-free ray tracer core with two renderers over one shared vocabulary:
 //!
-//! - Scenes are plain data: [`Scene`] borrows an array of [`Sphere`]s, and every
-//!   constructor is a `const fn`, so a scene can be a `static` in flash.
-//! - The renderer is generic over the number format ([`Real`]: `f64`, `f32`, the fixed-point
-//!   [`Q16_16`] and [`Q32_32`], and with the `fast-math` feature `Fast<T>`, any of them with
-//!   approximate square roots).
-//! - Pictures leave one scanline at a time through a [`ScanlineSink`]; the row buffer is
-//!   the caller's, so a 512-pixel-wide picture needs 1.5 KB of pixel memory.
-//! - Recursion is bounded by [`MAX_DEPTH`]; nothing allocates, and bad scenes, settings and
-//!   buffers are [`SceneError`]s, not panics.
+//! - [`minray`]: Paul Heckbert's business-card ray tracer (1987). In `f64` with the original
+//!   hit strategy its pictures equal the original C program's byte for byte.
+//! - [`whitted`]: the lecture's renderer: every primitive of [`shapes`] under transforms,
+//!   Phong shading, shadows, reflection and refraction, area lights, supersampling, depth
+//!   of field.
+//!
+//! Beside them, depending on neither: [`num`] (the number formats, [`Real`]: `f64`, `f32`,
+//! the fixed-point [`Q16_16`] and [`Q32_32`], and with the `fast-math` feature `Fast<T>`),
+//! [`geom`] (vectors, rays, transforms, boxes, surface offsets), [`shapes`], [`pipeline`]
+//! (pixels into rows, the limits every render obeys) and [`output`] (where rows go).
+//!
+//! Scenes are plain data with `const fn` constructors, so they can be `static`s in flash;
+//! pictures leave one scanline at a time through a [`ScanlineSink`] whose row buffer is the
+//! caller's; recursion is bounded by [`MAX_DEPTH`]; nothing allocates, and bad scenes,
+//! settings and buffers are [`SceneError`]s, not panics. `ARCHITECTURE.md` follows one ray.
 //!
 //! ```
-//! use cardray::{render, FnSink, MinrayVariant, RenderSettings, Rgb8, Scene, Sphere, Vec3};
+//! use cardray::minray::{Scene, Settings, Sphere, Variant, render};
+//! use cardray::{FnSink, Rgb8, Vec3};
 //!
 //! // The lecture listing's scene.
 //! static SPHERES: [Sphere<f64>; 5] = [
@@ -29,7 +32,7 @@
 //! ];
 //! static SCENE: Scene<'static, f64> = Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
 //!
-//! let settings = RenderSettings::square::<f64>(32, 3, MinrayVariant::Card);
+//! let settings = Settings::square::<f64>(32, 3, Variant::Card);
 //! let mut row = [Rgb8::default(); 32];
 //! let mut top_left = None;
 //! render(&SCENE, &settings, &mut row, &mut FnSink(|y: u32, pixels: &[Rgb8]| {
@@ -41,66 +44,25 @@
 //! # Ok::<(), cardray::RenderError<core::convert::Infallible>>(())
 //! ```
 #![no_std]
-// `deny`, not `forbid`: the one exception is `hw_sqrt`, the FPU's square root (see there).
+// `deny`, not `forbid`: the one exception is `num::hw_sqrt`, the FPU's square root.
 #![deny(unsafe_code)]
 
-mod camera;
-mod classic;
-#[cfg(feature = "embedded-graphics")]
-mod draw_target;
-mod error;
-mod exact_tan;
-#[cfg(feature = "fast-math")]
-pub mod fast_math;
-pub mod fixed;
-mod hit_strategy;
-#[cfg(all(target_arch = "arm", target_abi = "eabihf", not(feature = "libm-sqrt")))]
-mod hw_sqrt;
-mod light;
-mod look_at;
-mod material;
-mod object;
-mod ray;
-mod real;
-mod render;
-mod sampling;
-mod scene;
+pub mod error;
+pub mod geom;
+pub mod minray;
+pub mod num;
+pub mod output;
+pub mod pipeline;
 pub mod shapes;
-mod sink;
-mod sphere;
-mod transform;
-mod variant;
-pub mod vector;
-mod whitted;
-mod world;
-mod world_render;
+pub mod whitted;
 
-pub use camera::{MAX_SIDE, MinrayCamera};
-#[cfg(feature = "embedded-graphics")]
-pub use draw_target::{Dither, DrawTargetSink, FromRgb8};
-pub use error::{RenderError, SPHERE_FIELDS, SceneError};
+pub use error::{RenderError, SceneError};
+pub use geom::{Ray, Vec3};
 #[cfg(feature = "fast-math")]
-pub use fast_math::{Fast, FastMath};
-pub use fixed::{Q16_16, Q32_32};
-pub use hit_strategy::HitStrategy;
-pub use light::{Light, MAX_LIGHT_SAMPLES};
-pub use look_at::{Camera, LookAt};
-pub use material::PhongMaterial;
-pub use object::Object;
-pub use ray::Ray;
-pub use real::Real;
-pub use render::{
-    MAX_DEPTH, PixelRenderer, RenderSettings, RenderStats, Renderer, render, render_rows,
-};
-pub use sampling::{MAX_ADAPTIVE_DEPTH, MAX_SAMPLES_PER_AXIS, Sampling};
-pub use scene::{Scene, SphereBuffer};
-pub use sink::{FnSink, Rgb8, ScanlineSink};
-pub use sphere::{Material, Sphere};
-pub use transform::{Affine, Transform, TransformError};
-pub use variant::{MinrayVariant, RootRules};
-pub use vector::Vec3;
-pub use world::{World, WorldSettings};
-pub use world_render::WorldRenderer;
+pub use num::Fast;
+pub use num::{Q16_16, Q32_32, Real};
+pub use output::{FnSink, Rgb8, ScanlineSink};
+pub use pipeline::{MAX_DEPTH, MAX_SIDE, PixelRenderer, RenderStats, render_rows};
 
 /// The README's Rust examples, compiled and run as doc tests so they stay true.
 #[cfg(doctest)]

@@ -5,27 +5,25 @@
 
 use cardray::shapes::{Plane, Shape, Sphere as ShapeSphere};
 use cardray::{
-    Camera, FnSink, Light, LookAt, MinrayVariant, Object, PhongMaterial, PixelRenderer, Q16_16,
-    Q32_32, Real, RenderSettings, Renderer, Rgb8, Scene, SceneError, Sphere, Vec3, World,
-    WorldRenderer, WorldSettings,
+    FnSink, PixelRenderer, Q16_16, Q32_32, Real, Rgb8, SceneError, Vec3, minray, whitted,
 };
 
 /// The lecture listing's five spheres (the crate's doc example).
-const LISTING: [Sphere<f64>; 5] = [
-    Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-    Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
-    Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
-    Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
-    Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
+const LISTING: [minray::Sphere<f64>; 5] = [
+    minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
+    minray::Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
+    minray::Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
+    minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
+    minray::Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
 ];
 const AMBIENT: Vec3<f64> = Vec3::new(0.02, 0.02, 0.02);
 
 /// The listing's scene with every coordinate and radius times `s` (the eye stays at the
 /// origin, so the picture is the same in exact arithmetic).
-fn scaled(s: f64) -> Vec<Sphere<f64>> {
+fn scaled(s: f64) -> Vec<minray::Sphere<f64>> {
     LISTING
         .iter()
-        .map(|sp| Sphere {
+        .map(|sp| minray::Sphere {
             centre: sp.centre * s,
             radius: sp.radius * s,
             ..*sp
@@ -33,24 +31,28 @@ fn scaled(s: f64) -> Vec<Sphere<f64>> {
         .collect()
 }
 
-fn to_format<R: Real>(spheres: &[Sphere<f64>]) -> Vec<Sphere<R>> {
-    spheres.iter().map(Sphere::from_f64).collect()
+fn to_format<R: Real>(spheres: &[minray::Sphere<f64>]) -> Vec<minray::Sphere<R>> {
+    spheres.iter().map(minray::Sphere::from_f64).collect()
 }
 
-/// The picture, or the error `Renderer::new` gives.
+/// The picture, or the error `minray::Renderer::new` gives.
 fn try_render<R: Real>(
-    spheres: &[Sphere<f64>],
+    spheres: &[minray::Sphere<f64>],
     size: u32,
-    variant: MinrayVariant,
+    variant: minray::Variant,
 ) -> Result<Vec<Rgb8>, SceneError> {
     let converted = to_format::<R>(spheres);
-    let scene = Scene::new(&converted, Vec3::from_f64(AMBIENT), 25.0);
-    let settings = RenderSettings::square::<R>(size, 3, variant);
-    let renderer = Renderer::new(&scene, &settings)?;
+    let scene = minray::Scene::new(&converted, Vec3::from_f64(AMBIENT), 25.0);
+    let settings = minray::Settings::square::<R>(size, 3, variant);
+    let renderer = minray::Renderer::new(&scene, &settings)?;
     Ok(collect(&renderer))
 }
 
-fn render<R: Real>(spheres: &[Sphere<f64>], size: u32, variant: MinrayVariant) -> Vec<Rgb8> {
+fn render<R: Real>(
+    spheres: &[minray::Sphere<f64>],
+    size: u32,
+    variant: minray::Variant,
+) -> Vec<Rgb8> {
     try_render::<R>(spheres, size, variant).unwrap()
 }
 
@@ -105,7 +107,7 @@ fn compare(a: &[Rgb8], b: &[Rgb8]) -> Error {
 }
 
 /// `R` against `f64` (the original arithmetic) on the listing's scene at scale `s`.
-fn error<R: Real>(s: f64, size: u32, variant: MinrayVariant) -> Result<Error, SceneError> {
+fn error<R: Real>(s: f64, size: u32, variant: minray::Variant) -> Result<Error, SceneError> {
     let spheres = scaled(s);
     let picture = try_render::<R>(&spheres, size, variant)?;
     Ok(compare(&picture, &render::<f64>(&spheres, size, variant)))
@@ -121,13 +123,13 @@ fn minray_scene_renders_in_q16_16() {
     // what the glass and the mirror reflect of that sky differs. The primary view is right
     // (the card's constants, which have no such sky, give 52 dB). f32 on the same picture:
     // 85 dB (card), 28 dB (listing).
-    let card = error::<Q16_16>(1.0, 128, MinrayVariant::Card).unwrap();
+    let card = error::<Q16_16>(1.0, 128, minray::Variant::Card).unwrap();
     assert!(
         card.psnr > 48.0 && card.mean < 0.05 && card.max <= 90,
         "{card:?}"
     );
     assert!(card.over2 < 0.003, "{card:?}");
-    let listing = error::<Q16_16>(1.0, 128, MinrayVariant::Listing).unwrap();
+    let listing = error::<Q16_16>(1.0, 128, minray::Variant::Listing).unwrap();
     assert!(listing.psnr > 22.0 && listing.mean < 7.5, "{listing:?}");
     assert!(listing.over2 < 0.31, "{listing:?}");
 }
@@ -137,23 +139,23 @@ fn minray_scene_renders_in_q32_32() {
     // 128 x 128, depth 3, against f64 (measured 2026-12-12):
     //   card:    PSNR 95.1 dB, mean 0.00002, max 1, no pixel off by > 2 (1 channel of 1)
     //   listing: PSNR 72.0 dB, mean 0.004, max 2, no pixel off by > 2
-    let card = error::<Q32_32>(1.0, 128, MinrayVariant::Card).unwrap();
+    let card = error::<Q32_32>(1.0, 128, minray::Variant::Card).unwrap();
     assert!(
         card.psnr > 80.0 && card.max <= 2 && card.over2 == 0.0,
         "{card:?}"
     );
-    let listing = error::<Q32_32>(1.0, 128, MinrayVariant::Listing).unwrap();
+    let listing = error::<Q32_32>(1.0, 128, minray::Variant::Listing).unwrap();
     assert!(listing.psnr > 60.0 && listing.max <= 30, "{listing:?}");
     assert!(listing.over2 < 0.002, "{listing:?}");
 }
 
 /// The scales 2^k the scene check accepts, and the worst error over them; checks that every
 /// scale it refuses is refused with [`SceneError::FormatRange`].
-fn sweep<R: Real>(ks: core::ops::RangeInclusive<i32>, variant: MinrayVariant) -> (i32, i32, f64) {
+fn sweep<R: Real>(ks: core::ops::RangeInclusive<i32>, variant: minray::Variant) -> (i32, i32, f64) {
     let (mut lo, mut hi, mut worst) = (i32::MAX, i32::MIN, f64::INFINITY);
     for k in ks {
         let s = f64::powi(2.0, k);
-        let checked = Scene::new(&scaled(s), AMBIENT, 25.0).check_range::<R>();
+        let checked = minray::Scene::new(&scaled(s), AMBIENT, 25.0).check_range::<R>();
         match error::<R>(s, 64, variant) {
             Ok(e) => {
                 assert_eq!(checked, Ok(()), "k = {k}");
@@ -180,36 +182,36 @@ fn scene_scales_within_the_check_render_and_the_others_are_refused() {
     // light's centre: 22.3 * 2^3 = 178) must stay below 181^2 = 2^15, and the smallest
     // sphere that starts rays (radius 0.9 * 2^-5 = 0.028) above 1/64. Worst over the range
     // (64 x 64): card 36.7 dB (k = -5), listing 22.7 dB.
-    let (lo, hi, worst) = sweep::<Q16_16>(-10..=10, MinrayVariant::Card);
+    let (lo, hi, worst) = sweep::<Q16_16>(-10..=10, minray::Variant::Card);
     assert_eq!((lo, hi), (-5, 3));
     assert!(worst > 32.0, "{worst}");
-    let (_, _, worst) = sweep::<Q16_16>(-5..=3, MinrayVariant::Listing);
+    let (_, _, worst) = sweep::<Q16_16>(-5..=3, minray::Variant::Listing);
     assert!(worst > 20.0, "{worst}");
     // Q32.32 accepts k = -12 ..= 11 (distances up to 46340 = 2^15.5, radii from 1/8192).
     // Worst (64 x 64): card 46.1 dB (k = -12), listing 30.5 dB (k = -2, the sky quirk's
     // knife edge: f32 gives 25.5 dB there).
-    let (lo, hi, worst) = sweep::<Q32_32>(-14..=14, MinrayVariant::Card);
+    let (lo, hi, worst) = sweep::<Q32_32>(-14..=14, minray::Variant::Card);
     assert_eq!((lo, hi), (-12, 11));
     assert!(worst > 38.0, "{worst}");
-    let (_, _, worst) = sweep::<Q32_32>(-12..=11, MinrayVariant::Listing);
+    let (_, _, worst) = sweep::<Q32_32>(-12..=11, minray::Variant::Listing);
     assert!(worst > 27.0, "{worst}");
 }
 
 #[test]
 fn out_of_range_scenes_get_a_clear_error() {
     let big = scaled(16.0);
-    let scene = Scene::new(&big, AMBIENT, 25.0);
+    let scene = minray::Scene::new(&big, AMBIENT, 25.0);
     assert_eq!(scene.check_range::<f32>(), Ok(()));
     let error = scene.check_range::<Q16_16>().unwrap_err();
     assert_eq!(
         error.to_string(),
         "sphere 4: distances up to 181 fit Q16.16 (their squares must fit); this scene spans 356.3"
     );
-    // The converted scene is refused too (by `validate`, so by `Renderer::new`).
+    // The converted scene is refused too (by `validate`, so by `minray::Renderer::new`).
     let converted = to_format::<Q16_16>(&big);
-    let settings = RenderSettings::square::<Q16_16>(8, 3, MinrayVariant::Card);
+    let settings = minray::Settings::square::<Q16_16>(8, 3, minray::Variant::Card);
     assert!(matches!(
-        Renderer::new(&Scene::new(&converted, Vec3::ZERO, 25.0), &settings),
+        minray::Renderer::new(&minray::Scene::new(&converted, Vec3::ZERO, 25.0), &settings),
         Err(SceneError::FormatRange {
             sphere: 3,
             too_small: false,
@@ -219,7 +221,7 @@ fn out_of_range_scenes_get_a_clear_error() {
     // Coordinates beyond the format saturate; the check says so rather than "not finite".
     let huge = scaled(4096.0);
     let converted = to_format::<Q16_16>(&huge);
-    let e = Scene::new(&converted, Vec3::ZERO, 25.0)
+    let e = minray::Scene::new(&converted, Vec3::ZERO, 25.0)
         .validate()
         .unwrap_err();
     assert!(
@@ -228,7 +230,7 @@ fn out_of_range_scenes_get_a_clear_error() {
         "{e}"
     );
     let small = scaled(1.0 / 64.0);
-    let e = Scene::new(&small, AMBIENT, 25.0)
+    let e = minray::Scene::new(&small, AMBIENT, 25.0)
         .check_range::<Q16_16>()
         .unwrap_err();
     assert_eq!(
@@ -237,10 +239,10 @@ fn out_of_range_scenes_get_a_clear_error() {
     );
     // A narrow angle on a wide picture: the focal length in pixels does not fit Q16.16.
     let spheres = to_format::<Q16_16>(&LISTING);
-    let scene = Scene::new(&spheres, Vec3::from_f64(AMBIENT), 0.5);
-    let wide = RenderSettings::square::<Q16_16>(4096, 3, MinrayVariant::Card);
+    let scene = minray::Scene::new(&spheres, Vec3::from_f64(AMBIENT), 0.5);
+    let wide = minray::Settings::square::<Q16_16>(4096, 3, minray::Variant::Card);
     assert!(matches!(
-        Renderer::new(&scene, &wide),
+        minray::Renderer::new(&scene, &wide),
         Err(SceneError::Camera(_))
     ));
 }
@@ -251,11 +253,11 @@ fn world_picture<R: Real>(size: u32) -> Vec<Rgb8> {
     let v = |x: f64, y: f64, z: f64| Vec3::from_f64(Vec3::new(x, y, z));
     let r = R::from_f64;
     let materials = [
-        PhongMaterial {
+        whitted::Material {
             ambient: r(0.2),
-            ..PhongMaterial::matte(v(0.6, 0.6, 0.6))
+            ..whitted::Material::matte(v(0.6, 0.6, 0.6))
         },
-        PhongMaterial {
+        whitted::Material {
             colour: v(0.9, 0.2, 0.1),
             ambient: r(0.2),
             diffuse: r(0.7),
@@ -267,20 +269,20 @@ fn world_picture<R: Real>(size: u32) -> Vec<Rgb8> {
         },
     ];
     let objects = [
-        Object::new(Shape::Plane(Plane::new(Vec3::ZERO, v(0.0, 0.0, 1.0))), 0),
-        Object::new(Shape::Sphere(ShapeSphere::new(v(0.0, 0.0, 1.0), R::ONE)), 1),
+        whitted::Object::new(Shape::Plane(Plane::new(Vec3::ZERO, v(0.0, 0.0, 1.0))), 0),
+        whitted::Object::new(Shape::Sphere(ShapeSphere::new(v(0.0, 0.0, 1.0), R::ONE)), 1),
     ];
-    let lights = [Light::Point {
+    let lights = [whitted::Light::Point {
         position: v(3.0, -3.0, 6.0),
         colour: v(1.0, 1.0, 1.0),
     }];
-    let camera = Camera::LookAt(LookAt::pinhole(
+    let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(
         v(0.0, -6.0, 2.0),
         v(0.0, 0.0, 1.0),
         v(0.0, 0.0, 1.0),
         40.0,
     ));
-    let world = World::new(
+    let world = whitted::World::new(
         &objects,
         &materials,
         &lights,
@@ -288,11 +290,11 @@ fn world_picture<R: Real>(size: u32) -> Vec<Rgb8> {
         v(0.2, 0.2, 0.2),
         v(0.1, 0.1, 0.3),
     );
-    let settings = WorldSettings {
+    let settings = whitted::Settings {
         depth: 3,
-        ..WorldSettings::new(size, size)
+        ..whitted::Settings::new(size, size)
     };
-    collect(&WorldRenderer::new(&world, &settings).unwrap())
+    collect(&whitted::Renderer::new(&world, &settings).unwrap())
 }
 
 #[test]
@@ -331,7 +333,7 @@ fn fast_maths_renders_the_minray_scene() {
     // off the surface by more than that starts its secondary rays inside the sphere. The
     // raw approximations (3.4 % for 1/sqrt) darken every lit surface.
     let spheres = scaled(1.0);
-    for variant in [MinrayVariant::Card, MinrayVariant::Listing] {
+    for variant in [minray::Variant::Card, minray::Variant::Listing] {
         let exact = render::<f32>(&spheres, 128, variant);
         let fast = compare(&render::<Fast<f32>>(&spheres, 128, variant), &exact);
         let raw = compare(&render::<Fast<f32, 0>>(&spheres, 128, variant), &exact);
@@ -352,7 +354,7 @@ fn fast_maths_renders_the_minray_scene() {
 #[test]
 #[ignore]
 fn print_tables() {
-    for variant in [MinrayVariant::Card, MinrayVariant::Listing] {
+    for variant in [minray::Variant::Card, minray::Variant::Listing] {
         for k in -14..=14 {
             let s = f64::powi(2.0, k);
             let show = |e: Result<Error, SceneError>| match e {
@@ -374,7 +376,7 @@ fn print_tables() {
     let q16 = compare(&world_picture::<Q16_16>(96), &reference);
     let q32 = compare(&world_picture::<Q32_32>(96), &reference);
     println!("world q16 {q16:?}\nworld q32 {q32:?}");
-    for variant in [MinrayVariant::Card, MinrayVariant::Listing] {
+    for variant in [minray::Variant::Card, minray::Variant::Listing] {
         println!("{variant:?} q16 {:?}", error::<Q16_16>(1.0, 128, variant));
         println!("{variant:?} q32 {:?}", error::<Q32_32>(1.0, 128, variant));
         println!("{variant:?} f32 {:?}", error::<f32>(1.0, 128, variant));
@@ -382,7 +384,7 @@ fn print_tables() {
     #[cfg(feature = "fast-math")]
     {
         use cardray::Fast;
-        fn against<F: Real, E: Real>(variant: MinrayVariant) -> String {
+        fn against<F: Real, E: Real>(variant: minray::Variant) -> String {
             let spheres = scaled(1.0);
             let e = compare(
                 &render::<F>(&spheres, 128, variant),
@@ -393,7 +395,7 @@ fn print_tables() {
                 e.psnr, e.mean, e.max, e.over2
             )
         }
-        for variant in [MinrayVariant::Card, MinrayVariant::Listing] {
+        for variant in [minray::Variant::Card, minray::Variant::Listing] {
             println!(
                 "{variant:?} fast f32/0 {}",
                 against::<Fast<f32, 0>, f32>(variant)
@@ -442,9 +444,9 @@ fn print_tables() {
 /// `--release`.
 fn nanos_per_pixel<R: Real>() -> f64 {
     let spheres = to_format::<R>(&scaled(1.0));
-    let scene = Scene::new(&spheres, Vec3::from_f64(AMBIENT), 25.0);
-    let settings = RenderSettings::square::<R>(128, 3, MinrayVariant::Card);
-    let renderer = Renderer::new(&scene, &settings).unwrap();
+    let scene = minray::Scene::new(&spheres, Vec3::from_f64(AMBIENT), 25.0);
+    let settings = minray::Settings::square::<R>(128, 3, minray::Variant::Card);
+    let renderer = minray::Renderer::new(&scene, &settings).unwrap();
     let mut times: Vec<f64> = (0..9)
         .map(|_| {
             let start = std::time::Instant::now();
@@ -491,7 +493,7 @@ fn print_costs() {
 #[ignore]
 fn render_once_for_instruction_counts() {
     fn once<R: Real>() {
-        std::hint::black_box(render::<R>(&scaled(1.0), 64, MinrayVariant::Card));
+        std::hint::black_box(render::<R>(&scaled(1.0), 64, minray::Variant::Card));
     }
     match std::env::var("CARDRAY_COST_FORMAT").as_deref() {
         Ok("f64") => once::<f64>(),

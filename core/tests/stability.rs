@@ -19,9 +19,7 @@ use cardray::shapes::{
     FillRule, Plane, Polygon, Shape, Sphere as ShapeSphere, Triangle, solve_quadratic,
 };
 use cardray::{
-    Camera, HitStrategy, Light, LookAt, Material, MinrayVariant, Object, PhongMaterial,
-    PixelRenderer, Q16_16, Q32_32, Ray, Real, RenderSettings, Renderer, Rgb8, Scene, SceneError,
-    Sphere, Transform, TransformError, Vec3, World, WorldRenderer, WorldSettings,
+    PixelRenderer, Q16_16, Q32_32, Ray, Real, Rgb8, SceneError, Vec3, geom, minray, whitted,
 };
 use proptest::prelude::*;
 
@@ -96,22 +94,22 @@ fn offset<R: Real>(p: Vec3<R>, n: Vec3<R>) -> Vec3<R> {
 }
 
 /// A minray sphere with a plain diffuse material.
-fn minray_sphere<R: Real>(centre: Vec3<f64>, radius: f64) -> Sphere<R> {
-    Sphere::from_f64(&Sphere::new(
+fn minray_sphere<R: Real>(centre: Vec3<f64>, radius: f64) -> minray::Sphere<R> {
+    minray::Sphere::from_f64(&minray::Sphere::new(
         centre,
         Vec3::new(1.0, 1.0, 1.0),
         radius,
-        Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
+        minray::Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
     ))
 }
 
 /// Whether minray's `intersect` counts sphere `s` as hit (before comparing with others).
 fn minray_hits<R: Real>(
-    s: &Sphere<R>,
+    s: &minray::Sphere<R>,
     o: Vec3<R>,
     d: Vec3<R>,
-    variant: MinrayVariant,
-    h: HitStrategy,
+    variant: minray::Variant,
+    h: minray::HitStrategy,
 ) -> Option<R> {
     let rules = variant.root_rules::<R>();
     let u = s.minray_root(o, d, &rules, h);
@@ -215,15 +213,29 @@ fn far_sphere(distance: f64, n: usize, band: f64) -> FarSphere {
             let o = Vec3::<f32>::ZERO;
             out.naive += usize::from(naive_sphere(o, d, centre, 1.0).is_some() != truth);
             out.original += usize::from(
-                minray_hits(&ms, o, d, MinrayVariant::Card, HitStrategy::Original).is_some()
+                minray_hits(
+                    &ms,
+                    o,
+                    d,
+                    minray::Variant::Card,
+                    minray::HitStrategy::Original,
+                )
+                .is_some()
                     != truth,
             );
             let shape_wrong = shape
                 .intersect(&Ray::new(o, d), 0.0, f32::INFINITY)
                 .is_some()
                 != truth;
-            let minray_wrong =
-                minray_hits(&ms, o, d, MinrayVariant::Card, HitStrategy::Robust).is_some() != truth;
+            let minray_wrong = minray_hits(
+                &ms,
+                o,
+                d,
+                minray::Variant::Card,
+                minray::HitStrategy::Robust,
+            )
+            .is_some()
+                != truth;
             out.shape += usize::from(shape_wrong);
             out.minray_robust += usize::from(minray_wrong);
             if shape_wrong || minray_wrong {
@@ -284,8 +296,8 @@ fn small_root<R: Real>(ratio: f64) -> (f64, f64) {
 /// epsilons (the listing); `Robust` is cardray's default for narrow formats: stable roots
 /// and the origin moved off the surface by [`Real::offset_from_surface`].
 fn self_hits<R: Real>(
-    h: HitStrategy,
-    variant: MinrayVariant,
+    h: minray::HitStrategy,
+    variant: minray::Variant,
     distance: f64,
     radius: f64,
 ) -> (usize, usize) {
@@ -316,8 +328,8 @@ fn self_hits<R: Real>(
                 normal = normal.negated();
             }
             let origin = match h {
-                HitStrategy::Original => point,
-                HitStrategy::Robust => offset(point, normal),
+                minray::HitStrategy::Original => point,
+                minray::HitStrategy::Robust => offset(point, normal),
             };
             for l in &lamps {
                 let lamp = Vec3::<R>::from_f64(centre64 + *l * (radius * 20.0));
@@ -339,28 +351,32 @@ fn self_hits<R: Real>(
 }
 
 /// The lecture listing's five spheres.
-const LISTING: [Sphere<f64>; 5] = [
-    Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-    Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
-    Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
-    Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
-    Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
+const LISTING: [minray::Sphere<f64>; 5] = [
+    minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
+    minray::Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
+    minray::Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
+    minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
+    minray::Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
 ];
 
-fn minray_picture<R: Real>(size: u32, variant: MinrayVariant, h: HitStrategy) -> Vec<Rgb8> {
-    let spheres: Vec<Sphere<R>> = LISTING.iter().map(Sphere::from_f64).collect();
-    let scene = Scene::new(&spheres, v(0.02, 0.02, 0.02), 25.0);
-    let settings = RenderSettings {
+fn minray_picture<R: Real>(
+    size: u32,
+    variant: minray::Variant,
+    h: minray::HitStrategy,
+) -> Vec<Rgb8> {
+    let spheres: Vec<minray::Sphere<R>> = LISTING.iter().map(minray::Sphere::from_f64).collect();
+    let scene = minray::Scene::new(&spheres, v(0.02, 0.02, 0.02), 25.0);
+    let settings = minray::Settings {
         hit_strategy: h,
-        ..RenderSettings::square::<R>(size, 3, variant)
+        ..minray::Settings::square::<R>(size, 3, variant)
     };
-    collect(&Renderer::new(&scene, &settings).unwrap())
+    collect(&minray::Renderer::new(&scene, &settings).unwrap())
 }
 
 /// Pixels of the listing's scene (`size` x `size`, depth 3) more than 2 off the f64
 /// picture (original arithmetic, the byte-identical one).
-fn picture_acne<R: Real>(size: u32, variant: MinrayVariant, h: HitStrategy) -> usize {
-    let reference = minray_picture::<f64>(size, variant, HitStrategy::Original);
+fn picture_acne<R: Real>(size: u32, variant: minray::Variant, h: minray::HitStrategy) -> usize {
+    let reference = minray_picture::<f64>(size, variant, minray::HitStrategy::Original);
     pixels_off(&minray_picture::<R>(size, variant, h), &reference)
 }
 
@@ -447,7 +463,14 @@ fn grazing<R: Real>(distance: f64) -> [Grazing; 3] {
                 (to64(p), finite(h.t, p) && h.normal.is_finite())
             });
         out[1].add(truth, hit, c);
-        let m = minray_hits(&ms, o, d, MinrayVariant::Card, HitStrategy::Robust).map(|t| {
+        let m = minray_hits(
+            &ms,
+            o,
+            d,
+            minray::Variant::Card,
+            minray::HitStrategy::Robust,
+        )
+        .map(|t| {
             let p = o.add_scaled(t, d);
             (to64(p), finite(t, p))
         });
@@ -827,9 +850,9 @@ fn naive_sphere_general<R: Real>(o: Vec3<R>, d: Vec3<R>) -> Option<R> {
 /// z = 2 through the points of an 8 x 8 grid over its outline.
 #[derive(Debug, Clone, Copy)]
 struct TinyScale {
-    /// `Transform::<f64>::try_from_rows` accepted it (then converted with `from_f64`).
+    /// `geom::Transform::<f64>::try_from_rows` accepted it (then converted with `from_f64`).
     accepted: bool,
-    /// `Transform::<f32>::try_from_rows` accepted it (computing the inverse in f32).
+    /// `geom::Transform::<f32>::try_from_rows` accepted it (computing the inverse in f32).
     accepted_f32_rows: bool,
     rays: usize,
     /// The default's largest hit-point error, relative to `s`, and normal error.
@@ -845,7 +868,8 @@ fn tiny_scale<R: Real>(s: f64, uniform: bool) -> TinyScale {
     let k = if uniform { s } else { 1.0 };
     let rows = [[k, 0.0, 0.0, 0.0], [0.0, k, 0.0, 0.0], [0.0, 0.0, s, 0.0]];
     let rows32 = rows.map(|r| r.map(|x| x as f32));
-    let default = Transform::<f64>::try_from_rows(rows).map(|t| Transform::<R>::from_f64(&t));
+    let default =
+        geom::Transform::<f64>::try_from_rows(rows).map(|t| geom::Transform::<R>::from_f64(&t));
     let matrix: [[R; 3]; 3] = [
         [R::from_f64(k), R::ZERO, R::ZERO],
         [R::ZERO, R::from_f64(k), R::ZERO],
@@ -854,15 +878,16 @@ fn tiny_scale<R: Real>(s: f64, uniform: bool) -> TinyScale {
     let inverse = naive_inverse(matrix);
     let mut out = TinyScale {
         accepted: default.is_ok(),
-        accepted_f32_rows: Transform::<f32>::try_from_rows(rows32).is_ok(),
+        accepted_f32_rows: geom::Transform::<f32>::try_from_rows(rows32).is_ok(),
         rays: 0,
         point_error: 0.0,
         normal_error: 0.0,
         missed: 0,
         naive_nan: 0,
     };
-    let object = default
-        .map(|t| Object::transformed(Shape::Sphere(ShapeSphere::new(Vec3::ZERO, R::ONE)), t, 0));
+    let object = default.map(|t| {
+        whitted::Object::transformed(Shape::Sphere(ShapeSphere::new(Vec3::ZERO, R::ONE)), t, 0)
+    });
     for i in 0..8 {
         for j in 0..8 {
             let (x, y) = (-0.7 + 0.2 * f64::from(i), -0.7 + 0.2 * f64::from(j));
@@ -908,30 +933,30 @@ fn tiny_scale<R: Real>(s: f64, uniform: bool) -> TinyScale {
 /// The flattened sphere (z scale `s`) seen from above at 32 x 32 through the lecture's
 /// renderer: pixels whose radiance is not finite, and pixels covered by the object.
 fn flattened_picture<R: Real>(s: f64) -> Option<(usize, usize)> {
-    let t = Transform::<f64>::try_from_rows([
+    let t = geom::Transform::<f64>::try_from_rows([
         [1.0, 0.0, 0.0, 0.0],
         [0.0, 1.0, 0.0, 0.0],
         [0.0, 0.0, s, 0.0],
     ])
     .ok()?;
-    let objects = [Object::transformed(
+    let objects = [whitted::Object::transformed(
         Shape::Sphere(ShapeSphere::new(Vec3::ZERO, R::ONE)),
-        Transform::<R>::from_f64(&t),
+        geom::Transform::<R>::from_f64(&t),
         0,
     )];
-    let materials = [PhongMaterial::matte(v::<R>(0.8, 0.8, 0.8))];
-    let lights = [Light::Point {
+    let materials = [whitted::Material::matte(v::<R>(0.8, 0.8, 0.8))];
+    let lights = [whitted::Light::Point {
         position: v::<R>(1.0, 2.0, 5.0),
         colour: v(1.0, 1.0, 1.0),
     }];
-    let camera = Camera::LookAt(LookAt::pinhole(
+    let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(
         v::<R>(0.0, 0.0, 4.0),
         Vec3::ZERO,
         v(0.0, 1.0, 0.0),
         40.0,
     ));
     let background = v::<R>(0.0, 0.0, 1.0);
-    let world = World::new(
+    let world = whitted::World::new(
         &objects,
         &materials,
         &lights,
@@ -939,7 +964,7 @@ fn flattened_picture<R: Real>(s: f64) -> Option<(usize, usize)> {
         v(0.1, 0.1, 0.1),
         background,
     );
-    let renderer = WorldRenderer::new(&world, &WorldSettings::new(32, 32)).ok()?;
+    let renderer = whitted::Renderer::new(&world, &whitted::Settings::new(32, 32)).ok()?;
     let (mut nan, mut covered) = (0, 0);
     for y in 0..32 {
         for x in 0..32 {
@@ -964,8 +989,8 @@ fn fixed_ray<R: Real>(d: f64, r: f64) -> bool {
         &s,
         Vec3::ZERO,
         Vec3::from_f64(dir),
-        MinrayVariant::Card,
-        HitStrategy::Robust,
+        minray::Variant::Card,
+        minray::HitStrategy::Robust,
     )
     .is_some_and(|t| (t.to_f64() - (d - r)).abs() < 0.01 * r)
 }
@@ -984,7 +1009,7 @@ fn fixed_limits<R: Real>() -> (f64, f64) {
     let mut small = f64::NAN;
     for k in 0..30 {
         let r = f64::powi(2.0, -k);
-        let (bad, _) = self_hits::<R>(HitStrategy::Robust, MinrayVariant::Card, 6.0, r);
+        let (bad, _) = self_hits::<R>(minray::HitStrategy::Robust, minray::Variant::Card, 6.0, r);
         if !fixed_ray::<R>(6.0, r) || bad > 0 {
             break;
         }
@@ -994,24 +1019,24 @@ fn fixed_limits<R: Real>() -> (f64, f64) {
 }
 
 /// The lecture's renderer in format `R`: a sphere of radius `d / 10` at distance `d`, lit
-/// from above, 16 x 16. `WorldRenderer::new` is where a range check would refuse it.
+/// from above, 16 x 16. `whitted::Renderer::new` is where a range check would refuse it.
 fn far_world<R: Real>(d: f64) -> Result<Vec<Rgb8>, SceneError> {
-    let objects = [Object::new(
+    let objects = [whitted::Object::new(
         Shape::Sphere(ShapeSphere::new(v::<R>(0.0, d, 0.0), R::from_f64(d / 10.0))),
         0,
     )];
-    let materials = [PhongMaterial::matte(v::<R>(0.8, 0.8, 0.8))];
-    let lights = [Light::Point {
+    let materials = [whitted::Material::matte(v::<R>(0.8, 0.8, 0.8))];
+    let lights = [whitted::Light::Point {
         position: v::<R>(0.0, 0.0, d / 10.0 * 3.0),
         colour: v(1.0, 1.0, 1.0),
     }];
-    let camera = Camera::LookAt(LookAt::pinhole(
+    let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(
         Vec3::ZERO,
         v::<R>(0.0, 1.0, 0.0),
         v(0.0, 0.0, 1.0),
         20.0,
     ));
-    let world = World::new(
+    let world = whitted::World::new(
         &objects,
         &materials,
         &lights,
@@ -1019,9 +1044,9 @@ fn far_world<R: Real>(d: f64) -> Result<Vec<Rgb8>, SceneError> {
         v(0.1, 0.1, 0.1),
         v(0.0, 0.0, 1.0),
     );
-    Ok(collect(&WorldRenderer::new(
+    Ok(collect(&whitted::Renderer::new(
         &world,
-        &WorldSettings::new(16, 16),
+        &whitted::Settings::new(16, 16),
     )?))
 }
 
@@ -1041,7 +1066,7 @@ fn wall<R: Real>(radius: Option<f64>) -> (f64, usize, usize) {
         Some(r) => Shape::Sphere(ShapeSphere::new(v(0.0, 0.0, -r), R::from_f64(r))),
         None => Shape::Plane(Plane::new(Vec3::ZERO, v(0.0, 0.0, 1.0))),
     };
-    let object = Object::new(shape, 0);
+    let object = whitted::Object::new(shape, 0);
     let eye = Vec3::new(0.1, -0.2, 1.0);
     let lamps: Vec<Vec3<f64>> = fibonacci(32).into_iter().filter(|l| l.z > 0.2).collect();
     let (mut error, mut bad, mut total) = (0.0_f64, 0, 0);
@@ -1105,33 +1130,33 @@ fn floor_picture<R: Real>(radius: Option<f64>) -> Vec<Rgb8> {
         None => Shape::Plane(Plane::new(Vec3::ZERO, v(0.0, 0.0, 1.0))),
     };
     let materials = [
-        PhongMaterial {
+        whitted::Material {
             ambient: R::from_f64(0.2),
-            ..PhongMaterial::matte(v(0.6, 0.6, 0.6))
+            ..whitted::Material::matte(v(0.6, 0.6, 0.6))
         },
-        PhongMaterial {
+        whitted::Material {
             ambient: R::from_f64(0.2),
             specular: R::from_f64(0.5),
             shininess: 20,
             reflection: R::from_f64(0.2),
-            ..PhongMaterial::matte(v(0.9, 0.2, 0.1))
+            ..whitted::Material::matte(v(0.9, 0.2, 0.1))
         },
     ];
     let objects = [
-        Object::new(floor, 0),
-        Object::new(Shape::Sphere(ShapeSphere::new(v(0.0, 0.0, 1.0), R::ONE)), 1),
+        whitted::Object::new(floor, 0),
+        whitted::Object::new(Shape::Sphere(ShapeSphere::new(v(0.0, 0.0, 1.0), R::ONE)), 1),
     ];
-    let lights = [Light::Point {
+    let lights = [whitted::Light::Point {
         position: v(3.0, -3.0, 6.0),
         colour: v(1.0, 1.0, 1.0),
     }];
-    let camera = Camera::LookAt(LookAt::pinhole(
+    let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(
         v(0.0, -6.0, 2.0),
         v(0.0, 0.0, 1.0),
         v(0.0, 0.0, 1.0),
         40.0,
     ));
-    let world = World::new(
+    let world = whitted::World::new(
         &objects,
         &materials,
         &lights,
@@ -1139,11 +1164,11 @@ fn floor_picture<R: Real>(radius: Option<f64>) -> Vec<Rgb8> {
         v(0.2, 0.2, 0.2),
         v(0.1, 0.1, 0.3),
     );
-    let settings = WorldSettings {
+    let settings = whitted::Settings {
         depth: 3,
-        ..WorldSettings::new(48, 48)
+        ..whitted::Settings::new(48, 48)
     };
-    collect(&WorldRenderer::new(&world, &settings).unwrap())
+    collect(&whitted::Renderer::new(&world, &settings).unwrap())
 }
 
 /// The floor alone under a point light high above, seen from (0, -6, 2) at 48 x 48: nothing
@@ -1156,25 +1181,25 @@ fn floor_acne<R: Real>(radius: Option<f64>) -> (usize, usize) {
     };
     let colour = v::<R>(0.6, 0.6, 0.6);
     let ambient = v::<R>(0.2, 0.2, 0.2);
-    let material = PhongMaterial {
+    let material = whitted::Material {
         ambient: R::from_f64(0.2),
-        ..PhongMaterial::matte(colour)
+        ..whitted::Material::matte(colour)
     };
     let materials = [material];
-    let objects = [Object::new(floor, 0)];
-    let lights = [Light::Point {
+    let objects = [whitted::Object::new(floor, 0)];
+    let lights = [whitted::Light::Point {
         position: v(3.0, -3.0, 30.0),
         colour: v(1.0, 1.0, 1.0),
     }];
-    let camera = Camera::LookAt(LookAt::pinhole(
+    let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(
         v(0.0, -6.0, 2.0),
         v(0.0, 0.0, 0.0),
         v(0.0, 0.0, 1.0),
         60.0,
     ));
     let background = v::<R>(0.1, 0.1, 0.3);
-    let world = World::new(&objects, &materials, &lights, camera, ambient, background);
-    let renderer = WorldRenderer::new(&world, &WorldSettings::new(48, 48)).unwrap();
+    let world = whitted::World::new(&objects, &materials, &lights, camera, ambient, background);
+    let renderer = whitted::Renderer::new(&world, &whitted::Settings::new(48, 48)).unwrap();
     // What the tracer computes for a pixel in shadow: the ambient term only.
     let shadowed = ambient.filtered_by(colour) * material.ambient;
     let (mut floor_pixels, mut dark) = (0, 0);
@@ -1215,19 +1240,19 @@ fn naive_tir<R: Real>(angle: f64) -> bool {
 /// the critical angle the ray leaves and sees the background, beyond it it is reflected
 /// inside until the depth runs out (black).
 fn world_tir<R: Real>(h: R) -> Vec3<R> {
-    let objects = [Object::new(
+    let objects = [whitted::Object::new(
         Shape::Sphere(ShapeSphere::new(Vec3::ZERO, R::ONE)),
         0,
     )];
-    let materials = [PhongMaterial::glass(R::from_f64(1.5))];
+    let materials = [whitted::Material::glass(R::from_f64(1.5))];
     let eye = Vec3::new(R::ZERO, R::ZERO, h);
-    let camera = Camera::LookAt(LookAt::pinhole(
+    let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(
         eye,
         Vec3::new(R::ZERO, R::ONE, h),
         v(0.0, 0.0, 1.0),
         10.0,
     ));
-    let world = World::new(
+    let world = whitted::World::new(
         &objects,
         &materials,
         &[],
@@ -1235,11 +1260,11 @@ fn world_tir<R: Real>(h: R) -> Vec3<R> {
         Vec3::ZERO,
         v(0.25, 0.5, 0.75),
     );
-    let settings = WorldSettings {
+    let settings = whitted::Settings {
         depth: 4,
-        ..WorldSettings::new(1, 1)
+        ..whitted::Settings::new(1, 1)
     };
-    WorldRenderer::new(&world, &settings)
+    whitted::Renderer::new(&world, &settings)
         .unwrap()
         .radiance(0, 0)
         .0
@@ -1250,16 +1275,18 @@ fn world_tir<R: Real>(h: R) -> Vec3<R> {
 /// minray picture has focal length 0), card constants, the format's default hit strategy.
 /// Below the critical angle the ray leaves and sees the ambient colour.
 fn minray_tir<R: Real>(h: R) -> Vec3<R> {
-    let glass = Sphere::new(
+    let glass = minray::Sphere::new(
         Vec3::new(R::ZERO, R::ZERO, -h),
         v(1.0, 1.0, 1.0),
         R::ONE,
-        Material::new(R::ZERO, R::ZERO, R::ONE, R::ZERO, R::from_f64(1.5)),
+        minray::Material::new(R::ZERO, R::ZERO, R::ONE, R::ZERO, R::from_f64(1.5)),
     );
     let spheres = [glass];
-    let scene = Scene::new(&spheres, v(0.25, 0.5, 0.75), 10.0);
-    let settings = RenderSettings::square::<R>(2, 4, MinrayVariant::Card);
-    Renderer::new(&scene, &settings).unwrap().radiance(1, 1)
+    let scene = minray::Scene::new(&spheres, v(0.25, 0.5, 0.75), 10.0);
+    let settings = minray::Settings::square::<R>(2, 4, minray::Variant::Card);
+    minray::Renderer::new(&scene, &settings)
+        .unwrap()
+        .radiance(1, 1)
 }
 
 /// A sweep of `h` across the critical `2/3`: (results not finite, results that are neither
@@ -1406,7 +1433,7 @@ fn shadow_acne_fixed_epsilons_fail_the_offset_holds_in_every_format() {
     // | listing epsilons (1e-5), original | 0 | 858 (7.1 %) | 5976 (49 %) | 3 (0.02 %) |
     // | card epsilons (1e-7), original | 0 | 6003 (49 %) | 6421 (53 %) | 99 (0.8 %) |
     // | robust (stable roots + offset), either set | 0 | 0 | 0 | 0 |
-    type Run = fn(HitStrategy, MinrayVariant) -> (usize, usize);
+    type Run = fn(minray::HitStrategy, minray::Variant) -> (usize, usize);
     let formats: [(&str, Run); 4] = [
         ("f64", |h, v| self_hits::<f64>(h, v, 6.0, 0.9)),
         ("f32", |h, v| self_hits::<f32>(h, v, 6.0, 0.9)),
@@ -1416,14 +1443,14 @@ fn shadow_acne_fixed_epsilons_fail_the_offset_holds_in_every_format() {
     // Least failure rate of the epsilons, per format: (listing, card).
     let naive_least = [(0.0, 0.0), (0.05, 0.4), (0.4, 0.4), (1e-4, 5e-3)];
     for ((name, run), (listing, card)) in formats.iter().zip(naive_least) {
-        for variant in [MinrayVariant::Listing, MinrayVariant::Card] {
-            let (bad, total) = run(HitStrategy::Robust, variant);
+        for variant in [minray::Variant::Listing, minray::Variant::Card] {
+            let (bad, total) = run(minray::HitStrategy::Robust, variant);
             assert!(
                 total > 12000 && bad == 0,
                 "{name} robust {variant:?}: {bad}/{total}"
             );
-            let (bad, total) = run(HitStrategy::Original, variant);
-            let least = if variant == MinrayVariant::Listing {
+            let (bad, total) = run(minray::HitStrategy::Original, variant);
+            let least = if variant == minray::Variant::Listing {
                 listing
             } else {
                 card
@@ -1453,13 +1480,19 @@ fn shadow_acne_in_pictures_per_format() {
     //
     // (In the listing's constants the robust pictures still differ on 178 (f32) and 1144
     // (Q16.16) pixels: its "sky", not acne; see README "Precision" and tests/fixed_point.rs.)
-    let card = MinrayVariant::Card;
-    assert!(picture_acne::<f32>(64, card, HitStrategy::Original) > 1200);
-    assert!(picture_acne::<Q16_16>(64, card, HitStrategy::Original) > 1500);
-    assert_eq!(picture_acne::<f32>(64, card, HitStrategy::Robust), 0);
-    assert!(picture_acne::<Q16_16>(64, card, HitStrategy::Robust) <= 8);
-    assert!(picture_acne::<Q32_32>(64, card, HitStrategy::Robust) <= 2);
-    assert_eq!(picture_acne::<f64>(64, card, HitStrategy::Original), 0);
+    let card = minray::Variant::Card;
+    assert!(picture_acne::<f32>(64, card, minray::HitStrategy::Original) > 1200);
+    assert!(picture_acne::<Q16_16>(64, card, minray::HitStrategy::Original) > 1500);
+    assert_eq!(
+        picture_acne::<f32>(64, card, minray::HitStrategy::Robust),
+        0
+    );
+    assert!(picture_acne::<Q16_16>(64, card, minray::HitStrategy::Robust) <= 8);
+    assert!(picture_acne::<Q32_32>(64, card, minray::HitStrategy::Robust) <= 2);
+    assert_eq!(
+        picture_acne::<f64>(64, card, minray::HitStrategy::Original),
+        0
+    );
 }
 
 #[test]
@@ -1477,18 +1510,19 @@ fn shadow_acne_with_distance_f64_original_fails_far_away_robust_holds() {
     // while the eye is within about 200 radii of the sphere.
     for k in 0..=8 {
         let d = 6.0 * 10f64.powf(f64::from(k) / 2.0);
-        let robust = HitStrategy::Robust;
-        let (bad, total) = self_hits::<f32>(robust, MinrayVariant::Card, d, 0.9);
+        let robust = minray::HitStrategy::Robust;
+        let (bad, total) = self_hits::<f32>(robust, minray::Variant::Card, d, 0.9);
         assert!(
             bad == 0 && total > 11000,
             "f32 robust at {d}: {bad}/{total}"
         );
-        let (bad, total) = self_hits::<f64>(robust, MinrayVariant::Card, d, 0.9);
+        let (bad, total) = self_hits::<f64>(robust, minray::Variant::Card, d, 0.9);
         assert!(
             bad == 0 && total > 12000,
             "f64 robust at {d}: {bad}/{total}"
         );
-        let (bad, total) = self_hits::<f64>(HitStrategy::Original, MinrayVariant::Card, d, 0.9);
+        let (bad, total) =
+            self_hits::<f64>(minray::HitStrategy::Original, minray::Variant::Card, d, 0.9);
         let rate = share(bad, total);
         match k {
             0..=3 => assert_eq!(bad, 0, "f64 original at {d}"),
@@ -1754,13 +1788,13 @@ fn singular_transforms_are_refused_and_tiny_scales_render() {
         let k = row[0];
         let zero = [[k, 0.0, 0.0, 0.0], [0.0, k, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]];
         assert_eq!(
-            Transform::<f64>::try_from_rows(zero),
-            Err(TransformError::Singular)
+            geom::Transform::<f64>::try_from_rows(zero),
+            Err(geom::TransformError::Singular)
         );
         let zero32 = zero.map(|r| r.map(|x| x as f32));
         assert_eq!(
-            Transform::<f32>::try_from_rows(zero32),
-            Err(TransformError::Singular)
+            geom::Transform::<f32>::try_from_rows(zero32),
+            Err(geom::TransformError::Singular)
         );
         for t in [
             tiny_scale::<f32>(0.0, uniform),
@@ -1828,24 +1862,24 @@ fn fixed_point_range_check_stops_where_the_arithmetic_fails() {
     // | Q32.32 | 2^15 = 32768 (2^16 fails) | 46 340 | 2^-16 (2^-17 fails) | 2^-13 |
     //
     // So the scene check refuses scenes before the per-ray arithmetic fails (exactly at the
-    // radius for Q16.16, 8x early for Q32.32). Scene scales and picture errors on both sides
+    // radius for Q16.16, 8x early for Q32.32). minray::Scene scales and picture errors on both sides
     // are measured by tests/fixed_point.rs and tabulated in docs/number-formats.md (the
     // listing's scene renders at 2^-5 .. 2^3 in Q16.16 and 2^-12 .. 2^11 in Q32.32; beyond,
     // unchecked, 18.7 to 25 dB): not repeated here.
     assert_eq!(fixed_limits::<Q16_16>(), (128.0, 1.0 / 64.0));
     assert_eq!(fixed_limits::<Q32_32>(), (32768.0, f64::powi(2.0, -16)));
     let one = |d: f64, r: f64| {
-        let s = [Sphere::new(
+        let s = [minray::Sphere::new(
             Vec3::new(0.6, 0.8, 0.0) * d,
             Vec3::new(1.0, 1.0, 1.0),
             r,
-            Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
+            minray::Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
         )];
         (
-            Scene::new(&s, Vec3::ZERO, 25.0)
+            minray::Scene::new(&s, Vec3::ZERO, 25.0)
                 .check_range::<Q16_16>()
                 .is_ok(),
-            Scene::new(&s, Vec3::ZERO, 25.0)
+            minray::Scene::new(&s, Vec3::ZERO, 25.0)
                 .check_range::<Q32_32>()
                 .is_ok(),
         )
@@ -1862,7 +1896,7 @@ fn fixed_point_range_check_stops_where_the_arithmetic_fails() {
 
 #[test]
 fn fixed_point_lecture_scenes_are_range_checked() {
-    // Before World::validate had the range check (measured 2026-12-12), a Q16.16 world whose
+    // Before whitted::World::validate had the range check (measured 2026-12-12), a Q16.16 world whose
     // sphere lay beyond 181 units rendered garbage instead of being refused: a sphere of
     // radius d/10 at distance d, 16 x 16, pixels more than 2 off f64: d = 150: 0; 180: 10;
     // 190 .. 1000: 66 (the whole sphere); 10 000: 254 of 256. Q32.32: 0 up to 40 000, 66 at
@@ -1963,7 +1997,7 @@ fn refraction_near_total_internal_reflection_never_gives_nan() {
     //
     // - naive `sqrt(1 - eta^2 (1 - cos^2))`: a NaN direction at every angle beyond critical
     //   (f32 and f64);
-    // - the lecture renderer (WorldRenderer, PhongMaterial::glass) and minray's classic
+    // - the lecture renderer (whitted::Renderer, whitted::Material::glass) and minray's classic
     //   refraction: no NaN at any of the 432 (f32) / 464 (f64) samples, every result either
     //   the background (transmitted) or black (reflected until the depth runs out), and the
     //   switch monotone. minray switches within 1 ULP of sin = 2/3 (-4e-8 / +2e-8 in f32);
@@ -2040,8 +2074,8 @@ fn print_tables() {
         );
     }
     println!("## 3. self hits at distance 6, radius 0.9");
-    for variant in [MinrayVariant::Listing, MinrayVariant::Card] {
-        for h in [HitStrategy::Original, HitStrategy::Robust] {
+    for variant in [minray::Variant::Listing, minray::Variant::Card] {
+        for h in [minray::HitStrategy::Original, minray::HitStrategy::Robust] {
             let row = |(b, t): (usize, usize)| format!("{b:5}/{t:5} {:6.2} %", 100.0 * share(b, t));
             println!(
                 "{variant:?} {h:?}: f64 {}  f32 {}  q16 {}  q32 {}",
@@ -2056,8 +2090,8 @@ fn print_tables() {
     for k in 0..=10 {
         let d = 6.0 * 10f64.powf(f64::from(k) / 2.0);
         let row = |h| {
-            let (b, t) = self_hits::<f32>(h, MinrayVariant::Card, d, 0.9);
-            let (b64, t64) = self_hits::<f64>(h, MinrayVariant::Card, d, 0.9);
+            let (b, t) = self_hits::<f32>(h, minray::Variant::Card, d, 0.9);
+            let (b64, t64) = self_hits::<f64>(h, minray::Variant::Card, d, 0.9);
             format!(
                 "f32 {:6.2} % ({b}/{t}) f64 {:6.2} %",
                 100.0 * share(b, t),
@@ -2066,13 +2100,13 @@ fn print_tables() {
         };
         println!(
             "d {d:9.3e}: original {}  robust {}",
-            row(HitStrategy::Original),
-            row(HitStrategy::Robust)
+            row(minray::HitStrategy::Original),
+            row(minray::HitStrategy::Robust)
         );
     }
     println!("## 3c. pictures 64 x 64 depth 3, pixels off by > 2 of 4096");
-    for variant in [MinrayVariant::Card, MinrayVariant::Listing] {
-        for h in [HitStrategy::Original, HitStrategy::Robust] {
+    for variant in [minray::Variant::Card, minray::Variant::Listing] {
+        for h in [minray::HitStrategy::Original, minray::HitStrategy::Robust] {
             println!(
                 "{variant:?} {h:?}: f64 {} f32 {} q16 {} q32 {}",
                 picture_acne::<f64>(64, variant, h),

@@ -2,14 +2,11 @@
 //! the transformed surface, normals are unit and face out, and no NaN reaches a pixel.
 
 use cardray::shapes::{AaBox, Cone, Cylinder, Extent, Shape, Sphere};
-use cardray::{
-    Camera, Light, LookAt, Object, PhongMaterial, Ray, Transform, Vec3, World, WorldRenderer,
-    WorldSettings,
-};
+use cardray::{Ray, Vec3, geom, whitted};
 use proptest::prelude::*;
 
 /// Scale factors from 0.2 to 5, any rotation, translations within 10.
-fn transform() -> impl Strategy<Value = Transform<f64>> {
+fn transform() -> impl Strategy<Value = geom::Transform<f64>> {
     (
         prop::array::uniform3(0.2_f64..5.0),
         prop::array::uniform3(-1.0_f64..1.0),
@@ -24,7 +21,7 @@ fn transform() -> impl Strategy<Value = Transform<f64>> {
                     glam::DQuat::from_axis_angle(axis.normalize(), angle),
                     glam::DVec3::from(t),
                 );
-                Transform::try_from_glam(a).expect("scales >= 0.2 are invertible")
+                geom::Transform::try_from_glam(a).expect("scales >= 0.2 are invertible")
             })
         })
 }
@@ -101,7 +98,7 @@ proptest! {
         aim in prop::array::uniform3(-1.0_f64..1.0),
     ) {
         let shape = shapes()[which];
-        let object = Object::transformed(shape, t, 0);
+        let object = whitted::Object::transformed(shape, t, 0);
         // Aim near the object's origin so that many rays hit.
         let target = t.to_world().apply_point(Vec3::new(aim[0], aim[1], aim[2]));
         let origin = Vec3::new(origin[0], origin[1], origin[2]);
@@ -136,23 +133,23 @@ proptest! {
         eye in prop::array::uniform3(-20.0_f64..20.0),
     ) {
         let materials = [
-            PhongMaterial { specular: 0.5, shininess: 20, reflection: 0.3, ..PhongMaterial::matte(Vec3::new(0.7, 0.5, 0.3)) },
-            PhongMaterial::glass(1.5),
+            whitted::Material { specular: 0.5, shininess: 20, reflection: 0.3, ..whitted::Material::matte(Vec3::new(0.7, 0.5, 0.3)) },
+            whitted::Material::glass(1.5),
         ];
         let objects = [
-            Object::transformed(shapes()[which], t, which % 2),
-            Object::new(shapes()[(which + 1) % 4], 1),
+            whitted::Object::transformed(shapes()[which], t, which % 2),
+            whitted::Object::new(shapes()[(which + 1) % 4], 1),
         ];
-        let lights = [Light::Point { position: Vec3::new(5.0, 5.0, 9.0), colour: Vec3::new(1.0, 1.0, 1.0) }];
+        let lights = [whitted::Light::Point { position: Vec3::new(5.0, 5.0, 9.0), colour: Vec3::new(1.0, 1.0, 1.0) }];
         let eye = Vec3::new(eye[0], eye[1], eye[2]);
         let target = t.to_world().apply_point(Vec3::ZERO);
         prop_assume!((target - eye).length() > 1.0);
         let up = Vec3::new(0.3, 0.1, 1.0);
         prop_assume!((target - eye).unit().cross(up).length() > 1e-3);
-        let world = World::new(&objects, &materials, &lights,
-            Camera::LookAt(LookAt::pinhole(eye, target, up, 50.0)),
+        let world = whitted::World::new(&objects, &materials, &lights,
+            whitted::Camera::LookAt(whitted::LookAt::pinhole(eye, target, up, 50.0)),
             Vec3::new(0.1, 0.1, 0.1), Vec3::new(0.2, 0.3, 0.4));
-        let r = WorldRenderer::new(&world, &WorldSettings::new(6, 6)).unwrap();
+        let r = whitted::Renderer::new(&world, &whitted::Settings::new(6, 6)).unwrap();
         for y in 0..6 {
             for x in 0..6 {
                 let (c, _) = r.radiance(x, y);

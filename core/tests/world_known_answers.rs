@@ -1,22 +1,19 @@
 //! Known-answer tests of the lecture's renderer: pictures whose right answer is analytic.
 
 use cardray::shapes::{Shape, Sphere};
-use cardray::{
-    Camera, Light, LookAt, Object, PhongMaterial, PixelRenderer, Rgb8, Sampling, Vec3, World,
-    WorldRenderer, WorldSettings,
-};
+use cardray::{PixelRenderer, Rgb8, Vec3, whitted};
 
 const WHITE: Vec3<f64> = Vec3::new(1.0, 1.0, 1.0);
 
-fn diffuse(colour: Vec3<f64>) -> PhongMaterial<f64> {
-    PhongMaterial {
+fn diffuse(colour: Vec3<f64>) -> whitted::Material<f64> {
+    whitted::Material {
         ambient: 0.0,
-        ..PhongMaterial::matte(colour)
+        ..whitted::Material::matte(colour)
     }
 }
 
-fn camera() -> Camera<f64> {
-    Camera::LookAt(LookAt::pinhole(
+fn camera() -> whitted::Camera<f64> {
+    whitted::Camera::LookAt(whitted::LookAt::pinhole(
         Vec3::new(0.0, -5.0, 0.0),
         Vec3::ZERO,
         Vec3::new(0.0, 0.0, 1.0),
@@ -46,16 +43,19 @@ fn furnace_diffuse_sphere_under_uniform_light_is_uniform() {
     // uniformly white (255), and in particular no point may be darkened by its own shadow
     // rays (self-intersection) or by a wrong normal.
     let n = 4000;
-    let lights: Vec<Light<f64>> = fibonacci_directions(n)
+    let lights: Vec<whitted::Light<f64>> = fibonacci_directions(n)
         .into_iter()
-        .map(|d| Light::Directional {
+        .map(|d| whitted::Light::Directional {
             direction: d,
             colour: WHITE * (1.0 / 1000.0),
         })
         .collect();
     let materials = [diffuse(WHITE)];
-    let objects = [Object::new(Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)), 0)];
-    let world = World::new(
+    let objects = [whitted::Object::new(
+        Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)),
+        0,
+    )];
+    let world = whitted::World::new(
         &objects,
         &materials,
         &lights,
@@ -63,7 +63,7 @@ fn furnace_diffuse_sphere_under_uniform_light_is_uniform() {
         Vec3::ZERO,
         Vec3::ZERO,
     );
-    let renderer = WorldRenderer::new(&world, &WorldSettings::new(24, 24)).unwrap();
+    let renderer = whitted::Renderer::new(&world, &whitted::Settings::new(24, 24)).unwrap();
     let mut seen = 0;
     let (mut lo, mut hi) = (f64::MAX, f64::MIN);
     for y in 0..24 {
@@ -90,14 +90,17 @@ fn lambert_sphere_under_one_light_matches_the_analytic_shading() {
     // One directional light; each pixel's colour must be kd * colour * max(0, N.L) with N
     // computed here in closed form from the camera ray and the sphere.
     let light_dir = Vec3::new(-1.0, 1.0, -1.0).unit(); // travelling direction
-    let lights = [Light::Directional {
+    let lights = [whitted::Light::Directional {
         direction: light_dir,
         colour: WHITE,
     }];
     let colour = Vec3::new(0.9, 0.6, 0.3);
     let materials = [diffuse(colour)];
-    let objects = [Object::new(Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)), 0)];
-    let world = World::new(
+    let objects = [whitted::Object::new(
+        Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)),
+        0,
+    )];
+    let world = whitted::World::new(
         &objects,
         &materials,
         &lights,
@@ -106,7 +109,7 @@ fn lambert_sphere_under_one_light_matches_the_analytic_shading() {
         Vec3::ZERO,
     );
     let (w, h) = (40, 30);
-    let renderer = WorldRenderer::new(&world, &WorldSettings::new(w, h)).unwrap();
+    let renderer = whitted::Renderer::new(&world, &whitted::Settings::new(w, h)).unwrap();
     // The camera's rays, independently: eye (0,-5,0), forward +y, right +x, up +z.
     let tan = (15.0_f64).to_radians().tan();
     let pixel = 2.0 * tan / f64::from(h);
@@ -148,21 +151,21 @@ fn lambert_sphere_under_one_light_matches_the_analytic_shading() {
 fn pixels_do_not_depend_on_render_order() {
     // Soft shadows, jittered sampling and a thin lens all draw random numbers; each pixel's
     // come from its own stream, so rendering rows bottom-up gives the same bytes.
-    let lights = [Light::Sphere {
+    let lights = [whitted::Light::Sphere {
         centre: Vec3::new(2.0, -2.0, 3.0),
         radius: 0.7,
         colour: WHITE,
         samples: 3,
     }];
-    let materials = [PhongMaterial::matte(Vec3::new(0.8, 0.7, 0.6))];
+    let materials = [whitted::Material::matte(Vec3::new(0.8, 0.7, 0.6))];
     let objects = [
-        Object::new(Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)), 0),
-        Object::new(
+        whitted::Object::new(Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)), 0),
+        whitted::Object::new(
             Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.0, -101.0), 100.0)),
             0,
         ),
     ];
-    let mut look = LookAt::pinhole(
+    let mut look = whitted::LookAt::pinhole(
         Vec3::new(0.0, -5.0, 0.5),
         Vec3::ZERO,
         Vec3::new(0.0, 0.0, 1.0),
@@ -170,20 +173,20 @@ fn pixels_do_not_depend_on_render_order() {
     );
     look.aperture = 0.1;
     look.focus_distance = 5.0;
-    let world = World::new(
+    let world = whitted::World::new(
         &objects,
         &materials,
         &lights,
-        Camera::LookAt(look),
+        whitted::Camera::LookAt(look),
         Vec3::new(0.1, 0.1, 0.1),
         Vec3::ZERO,
     );
-    let settings = WorldSettings {
-        sampling: Sampling::Jittered { n: 2 },
+    let settings = whitted::Settings {
+        sampling: whitted::Sampling::Jittered { n: 2 },
         seed: 42,
-        ..WorldSettings::new(16, 12)
+        ..whitted::Settings::new(16, 12)
     };
-    let renderer = WorldRenderer::new(&world, &settings).unwrap();
+    let renderer = whitted::Renderer::new(&world, &settings).unwrap();
     let forward: Vec<Rgb8> = (0..12)
         .flat_map(|y| (0..16).map(move |x| (x, y)))
         .map(|(x, y)| renderer.pixel_and_samples(x, y).0)
@@ -196,9 +199,9 @@ fn pixels_do_not_depend_on_render_order() {
     }
     assert_eq!(forward, backward);
     // And the seed matters.
-    let other = WorldRenderer::new(
+    let other = whitted::Renderer::new(
         &world,
-        &WorldSettings {
+        &whitted::Settings {
             seed: 43,
             ..settings
         },
@@ -213,13 +216,16 @@ fn pixels_do_not_depend_on_render_order() {
 
 #[test]
 fn sample_counts_are_reported() {
-    let lights = [Light::Point {
+    let lights = [whitted::Light::Point {
         position: Vec3::new(2.0, -3.0, 3.0),
         colour: WHITE,
     }];
-    let materials = [PhongMaterial::matte(WHITE)];
-    let objects = [Object::new(Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)), 0)];
-    let world = World::new(
+    let materials = [whitted::Material::matte(WHITE)];
+    let objects = [whitted::Object::new(
+        Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)),
+        0,
+    )];
+    let world = whitted::World::new(
         &objects,
         &materials,
         &lights,
@@ -228,11 +234,11 @@ fn sample_counts_are_reported() {
         Vec3::ZERO,
     );
     let count = |sampling| {
-        let r = WorldRenderer::new(
+        let r = whitted::Renderer::new(
             &world,
-            &WorldSettings {
+            &whitted::Settings {
                 sampling,
-                ..WorldSettings::new(8, 8)
+                ..whitted::Settings::new(8, 8)
             },
         )
         .unwrap();
@@ -244,11 +250,11 @@ fn sample_counts_are_reported() {
         .unwrap()
         .samples
     };
-    assert_eq!(count(Sampling::Centre), 64);
-    assert_eq!(count(Sampling::Regular { n: 3 }), 64 * 9);
-    assert_eq!(count(Sampling::Jittered { n: 2 }), 64 * 4);
+    assert_eq!(count(whitted::Sampling::Centre), 64);
+    assert_eq!(count(whitted::Sampling::Regular { n: 3 }), 64 * 9);
+    assert_eq!(count(whitted::Sampling::Jittered { n: 2 }), 64 * 4);
     // Adaptive: 4 corners per pixel, more where the silhouette passes.
-    let adaptive = count(Sampling::Adaptive {
+    let adaptive = count(whitted::Sampling::Adaptive {
         threshold: 0.05,
         max_depth: 3,
     });

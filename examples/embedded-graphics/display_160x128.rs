@@ -1,5 +1,5 @@
 //! What a 160 x 128 RGB565 display (an ST7735-class TFT) shows: the scene rendered row by
-//! row through `cardray::DrawTargetSink` into an embedded-graphics `DrawTarget`, with
+//! row through `cardray::output::DrawTargetSink` into an embedded-graphics `DrawTarget`, with
 //! ordered dithering, then saved as a PNG to look at.
 //!
 //! ```sh
@@ -12,7 +12,7 @@
 use std::convert::Infallible;
 use std::path::PathBuf;
 
-use cardray::{DrawTargetSink, MinrayVariant, RenderSettings, Renderer, Rgb8, Scene, Sphere, Vec3};
+use cardray::{Rgb8, Vec3, minray, output};
 use embedded_graphics::pixelcolor::{Rgb565, Rgb888};
 use embedded_graphics::prelude::*;
 
@@ -58,15 +58,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map_or_else(|| PathBuf::from("display-160x128.png"), PathBuf::from);
 
     let file = cardray_host::scene_file::load(&scene_path)?;
-    let spheres: Vec<Sphere<f32>> = file.spheres.iter().map(Sphere::from_f64).collect();
-    let scene = Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
-    let settings = RenderSettings {
+    let spheres: Vec<minray::Sphere<f32>> =
+        file.spheres.iter().map(minray::Sphere::from_f64).collect();
+    let scene = minray::Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
+    let settings = minray::Settings {
         width: WIDTH,
         height: HEIGHT,
-        ..RenderSettings::square::<f32>(
+        ..minray::Settings::square::<f32>(
             0,
             file.depth,
-            file.variant.unwrap_or(MinrayVariant::Listing),
+            file.variant.unwrap_or(minray::Variant::Listing),
         )
     };
 
@@ -74,8 +75,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         pixels: vec![Rgb565::BLACK; (WIDTH * HEIGHT) as usize],
     };
     let mut row = [Rgb8::default(); WIDTH as usize];
-    let mut sink = DrawTargetSink::new(&mut display).dithered();
-    Renderer::new(&scene, &settings)?.render(&mut row, &mut sink)?;
+    let mut sink = output::DrawTargetSink::new(&mut display).dithered();
+    minray::Renderer::new(&scene, &settings)?.render(&mut row, &mut sink)?;
 
     // Back to 8 bits per channel, to save what the display shows.
     let bytes: Vec<u8> = display

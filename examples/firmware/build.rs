@@ -22,7 +22,7 @@
 use std::env;
 use std::path::{Path, PathBuf};
 
-use cardray::MinrayVariant;
+use cardray::minray;
 use cardray_host::bake::{BakeChoices, BakeMath, BakeReal, SamplingChoice, bake_scene};
 use cardray_host::scene_file::AnyScene;
 
@@ -112,8 +112,8 @@ fn run() -> Result<(), String> {
     }
     let variant = match var("CARDRAY_VARIANT").as_deref() {
         None => None,
-        Some("card") => Some(MinrayVariant::Card),
-        Some("listing") => Some(MinrayVariant::Listing),
+        Some("card") => Some(minray::Variant::Card),
+        Some("listing") => Some(minray::Variant::Listing),
         Some(other) => {
             return Err(format!(
                 "CARDRAY_VARIANT={other}: known are card and listing"

@@ -12,10 +12,10 @@
 //!     set the pixel to the nearest recorded colour
 //! ```
 //!
-//! The eye and the screen are minray's (`core/src/camera.rs`, [`MinrayCamera`]): the eye
+//! The eye and the screen are minray's (`core/src/camera.rs`, [`minray::Camera`]): the eye
 //! at the origin looking along +y with z up, pixel `(x, y)` looking along
 //! `(x - W/2, (W/2) / tan(AOV/2), H/2 - y)`. The objects are the five spheres of the
-//! business card, in the card's own twelve numbers (`Sphere::from_minray`, read
+//! business card, in the card's own twelve numbers (`minray::Sphere::from_minray`, read
 //! `core/src/sphere.rs`); the hit test is `core/src/shapes/sphere.rs` (example 02).
 //!
 //! Three panels: *hit or miss* (did the ray hit anything at all?), *nearest colour* (the
@@ -31,24 +31,25 @@
 mod common;
 
 use cardray::shapes;
-use cardray::{MinrayCamera, MinrayVariant, Ray, RenderSettings, Renderer, Scene, Sphere, Vec3};
+use cardray::{Ray, Vec3, minray};
 use common::{Canvas, Res, grid, rgb};
 
 /// The business card's scene: `x y z  r g b  radius  kd ks kt kl ir` per sphere.
-static SPHERES: [Sphere<f64>; 5] = [
-    Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-    Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
-    Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
-    Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
-    Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
+static SPHERES: [minray::Sphere<f64>; 5] = [
+    minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
+    minray::Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
+    minray::Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
+    minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
+    minray::Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
 ];
-static SCENE: Scene<'static, f64> = Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
+static SCENE: minray::Scene<'static, f64> =
+    minray::Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
 
 const WIDTH: u32 = 256;
 const HEIGHT: u32 = 256;
 
 fn main() -> Res {
-    let camera = MinrayCamera::<f64>::new(WIDTH, HEIGHT, SCENE.aov_degrees)?;
+    let camera = minray::Camera::<f64>::new(WIDTH, HEIGHT, SCENE.aov_degrees)?;
     let miss = Vec3::new(0.09, 0.1, 0.13);
     let (mut rays, mut hits) = (0u64, 0u64);
     let mut hit_or_miss = Canvas::new(WIDTH, HEIGHT, rgb(miss));
@@ -77,9 +78,9 @@ fn main() -> Res {
     }
 
     // minray's own renderer, same camera, same rays, with its shading model.
-    let mut settings = RenderSettings::square::<f64>(WIDTH, 3, MinrayVariant::Card);
+    let mut settings = minray::Settings::square::<f64>(WIDTH, 3, minray::Variant::Card);
     settings.height = HEIGHT;
-    let minray = Renderer::new(&SCENE, &settings)?;
+    let minray = minray::Renderer::new(&SCENE, &settings)?;
     let shaded = Canvas::from_fn(WIDTH, HEIGHT, |x, y| minray.pixel(x, y));
 
     let picture = grid(

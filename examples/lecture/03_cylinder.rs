@@ -29,7 +29,7 @@
 mod common;
 
 use cardray::shapes::{Cylinder, Extent, Plane, Shape};
-use cardray::{Camera, Light, LookAt, Object, PhongMaterial, Vec3, World, WorldSettings};
+use cardray::{Vec3, whitted};
 use common::{Canvas, Pinhole, Res, grid, ms, render_world, rgb};
 
 const SIZE: u32 = 240;
@@ -43,27 +43,28 @@ static CAPPED: Cylinder<f64> = Cylinder::new(
     },
 );
 
-static MATERIALS: [PhongMaterial<f64>; 2] = [
+static MATERIALS: [whitted::Material<f64>; 2] = [
     // 0: the cylinder, a glazed orange.
-    PhongMaterial {
+    whitted::Material {
         specular: 0.5,
         shininess: 40,
-        ..PhongMaterial::matte(Vec3::new(0.95, 0.45, 0.15))
+        ..whitted::Material::matte(Vec3::new(0.95, 0.45, 0.15))
     },
     // 1: the floor.
-    PhongMaterial::matte(Vec3::new(0.55, 0.57, 0.6)),
+    whitted::Material::matte(Vec3::new(0.55, 0.57, 0.6)),
 ];
-const FLOOR: Object<'static, f64> = Object::new(
+const FLOOR: whitted::Object<'static, f64> = whitted::Object::new(
     Shape::Plane(Plane::new(
         Vec3::new(0.0, 0.0, -1.0),
         Vec3::new(0.0, 0.0, 1.0),
     )),
     1,
 );
-static INFINITE_SCENE: [Object<'static, f64>; 2] =
-    [Object::new(Shape::Cylinder(INFINITE), 0), FLOOR];
-static CAPPED_SCENE: [Object<'static, f64>; 2] = [Object::new(Shape::Cylinder(CAPPED), 0), FLOOR];
-static LIGHTS: [Light<f64>; 1] = [Light::Point {
+static INFINITE_SCENE: [whitted::Object<'static, f64>; 2] =
+    [whitted::Object::new(Shape::Cylinder(INFINITE), 0), FLOOR];
+static CAPPED_SCENE: [whitted::Object<'static, f64>; 2] =
+    [whitted::Object::new(Shape::Cylinder(CAPPED), 0), FLOOR];
+static LIGHTS: [whitted::Light<f64>; 1] = [whitted::Light::Point {
     position: Vec3::new(2.0, -6.0, 6.0),
     colour: Vec3::new(1.0, 1.0, 1.0),
 }];
@@ -73,12 +74,12 @@ const TARGET: Vec3<f64> = Vec3::new(0.0, 0.0, -0.2);
 const UP: Vec3<f64> = Vec3::new(0.0, 0.0, 1.0);
 const FOV: f64 = 38.0;
 
-fn world(objects: &'static [Object<'static, f64>]) -> World<'static, f64> {
-    World::new(
+fn world(objects: &'static [whitted::Object<'static, f64>]) -> whitted::World<'static, f64> {
+    whitted::World::new(
         objects,
         &MATERIALS,
         &LIGHTS,
-        Camera::LookAt(LookAt::pinhole(EYE, TARGET, UP, FOV)),
+        whitted::Camera::LookAt(whitted::LookAt::pinhole(EYE, TARGET, UP, FOV)),
         Vec3::new(0.15, 0.15, 0.17),
         Vec3::new(0.09, 0.1, 0.13),
     )
@@ -106,7 +107,7 @@ fn main() -> Res {
         rgb(Vec3::new(1.0, 0.55, 0.15) * (0.4 + disc.sqrt() / 4.0).min(1.0))
     });
 
-    let settings = WorldSettings::new(SIZE, SIZE);
+    let settings = whitted::Settings::new(SIZE, SIZE);
     let infinite = render_world(&world(&INFINITE_SCENE), &settings)?;
     let capped = render_world(&world(&CAPPED_SCENE), &settings)?;
 

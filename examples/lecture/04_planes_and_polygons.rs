@@ -30,7 +30,7 @@
 mod common;
 
 use cardray::shapes::{FillRule, Plane, Polygon, Shape};
-use cardray::{Camera, Light, LookAt, Object, PhongMaterial, Vec3, World, WorldSettings};
+use cardray::{Vec3, whitted};
 use common::{BACKDROP, Canvas, Pinhole, Res, grid, mix, ms, render_world, rgb};
 
 const W: u32 = 320;
@@ -73,25 +73,25 @@ static POLYGONS: [Polygon<'static, f64>; 2] = [
     Polygon::new(&ARROW, FillRule::NonZero),
 ];
 
-static MATERIALS: [PhongMaterial<f64>; 3] = [
-    PhongMaterial::matte(Vec3::new(0.6, 0.62, 0.66)),
-    PhongMaterial {
+static MATERIALS: [whitted::Material<f64>; 3] = [
+    whitted::Material::matte(Vec3::new(0.6, 0.62, 0.66)),
+    whitted::Material {
         specular: 0.3,
         shininess: 30,
-        ..PhongMaterial::matte(Vec3::new(0.2, 0.6, 0.95))
+        ..whitted::Material::matte(Vec3::new(0.2, 0.6, 0.95))
     },
-    PhongMaterial {
+    whitted::Material {
         specular: 0.3,
         shininess: 30,
-        ..PhongMaterial::matte(Vec3::new(0.95, 0.35, 0.3))
+        ..whitted::Material::matte(Vec3::new(0.95, 0.35, 0.3))
     },
 ];
-static OBJECTS: [Object<'static, f64>; 3] = [
-    Object::new(Shape::Plane(FLOOR), 0),
-    Object::new(Shape::Polygon(POLYGONS[0]), 1),
-    Object::new(Shape::Polygon(POLYGONS[1]), 2),
+static OBJECTS: [whitted::Object<'static, f64>; 3] = [
+    whitted::Object::new(Shape::Plane(FLOOR), 0),
+    whitted::Object::new(Shape::Polygon(POLYGONS[0]), 1),
+    whitted::Object::new(Shape::Polygon(POLYGONS[1]), 2),
 ];
-static LIGHTS: [Light<f64>; 1] = [Light::Point {
+static LIGHTS: [whitted::Light<f64>; 1] = [whitted::Light::Point {
     position: Vec3::new(3.0, -5.0, 6.0),
     colour: Vec3::new(1.0, 1.0, 1.0),
 }];
@@ -101,11 +101,11 @@ const TARGET: Vec3<f64> = Vec3::new(0.0, 0.0, 0.8);
 const UP: Vec3<f64> = Vec3::new(0.0, 0.0, 1.0);
 const FOV: f64 = 36.0;
 
-static WORLD: World<'static, f64> = World::new(
+static WORLD: whitted::World<'static, f64> = whitted::World::new(
     &OBJECTS,
     &MATERIALS,
     &LIGHTS,
-    Camera::LookAt(LookAt::pinhole(EYE, TARGET, UP, FOV)),
+    whitted::Camera::LookAt(whitted::LookAt::pinhole(EYE, TARGET, UP, FOV)),
     Vec3::new(0.15, 0.15, 0.17),
     BACKDROP,
 );
@@ -154,7 +154,7 @@ fn main() -> Res {
         rgb(best.map_or(BACKDROP, |(_, c)| c))
     });
 
-    let rendered = render_world(&WORLD, &WorldSettings::new(W, H))?;
+    let rendered = render_world(&WORLD, &whitted::Settings::new(W, H))?;
     let picture = grid(
         &[
             (&by_formula, "t = (N·v1 - N·E) / N·D, then inside?"),

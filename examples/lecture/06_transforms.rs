@@ -17,7 +17,7 @@
 //! `(1/a, 1/b, 1/c)`.
 //!
 //! Panels: the cylinder "as it sees itself" (local, its own camera); "as the world sees
-//! it", normals from the core's `Object::intersect` (read `core/src/transform.rs` and
+//! it", normals from the core's `whitted::Object::intersect` (read `core/src/transform.rs` and
 //! `core/src/object.rs` beside this); and the same hits with the normal taken by `T`
 //! itself, which is wrong for any non-uniform scale: the highlight and the shading slide
 //! round the ellipse (the fourth panel maps the angle between the two). All panels use
@@ -29,7 +29,7 @@
 mod common;
 
 use cardray::shapes::{Cylinder, Extent, Shape};
-use cardray::{Object, Ray, Transform, TransformError, Vec3};
+use cardray::{Ray, Vec3, geom, whitted};
 use common::{BACKDROP, Canvas, Pinhole, Res, grid, mix, rgb};
 
 const W: u32 = 256;
@@ -76,9 +76,9 @@ fn shade(n: Vec3<f64>, d: Vec3<f64>, colour: Vec3<f64>) -> Vec3<f64> {
 }
 
 fn main() -> Res {
-    let transform =
-        Transform::<f64>::try_from_rows(local_to_world()).map_err(TransformError::reason)?;
-    let object = Object::transformed(UNIT_CYLINDER, transform, 0);
+    let transform = geom::Transform::<f64>::try_from_rows(local_to_world())
+        .map_err(geom::TransformError::reason)?;
+    let object = whitted::Object::transformed(UNIT_CYLINDER, transform, 0);
     let colour = Vec3::new(0.95, 0.55, 0.2);
     let backdrop = rgb(BACKDROP);
 

@@ -20,12 +20,12 @@
 //! ```
 //!
 //! The panels render one scene four times through the core's renderer, with materials
-//! that keep one term each (`PhongMaterial`'s `ambient`, `diffuse`, `specular`,
+//! that keep one term each (`whitted::Material`'s `ambient`, `diffuse`, `specular`,
 //! `shininess`; read `core/src/material.rs` and `WhittedTracer::direct` in
 //! `core/src/whitted.rs`), then all three. The spheres' exponents are `n` = 5, 30 and
 //! 300, left to right. The core includes the optional shadow test, so the diffuse panel
 //! already shows shadows (example 09). The example checks, pixel by pixel with
-//! `WorldRenderer::radiance`, that the last panel is exactly the sum of the first three.
+//! `whitted::Renderer::radiance`, that the last panel is exactly the sum of the first three.
 //!
 //! Run: `cargo run --release --example 08-shading`
 
@@ -33,34 +33,32 @@
 mod common;
 
 use cardray::shapes::{Plane, Shape, Sphere};
-use cardray::{
-    Camera, Light, LookAt, Object, PhongMaterial, Vec3, World, WorldRenderer, WorldSettings,
-};
+use cardray::{Vec3, whitted};
 use common::{BACKDROP, Res, grid, ms, render_world};
 
 const W: u32 = 256;
 const H: u32 = 192;
 
 /// The full materials: three glossy spheres (shininess 5, 30, 300) and a matte floor.
-const FULL: [PhongMaterial<f64>; 4] = [
+const FULL: [whitted::Material<f64>; 4] = [
     glossy(Vec3::new(0.9, 0.25, 0.2), 5),
     glossy(Vec3::new(0.25, 0.75, 0.3), 30),
     glossy(Vec3::new(0.25, 0.45, 0.95), 300),
-    PhongMaterial::matte(Vec3::new(0.6, 0.6, 0.62)),
+    whitted::Material::matte(Vec3::new(0.6, 0.6, 0.62)),
 ];
 
-const fn glossy(colour: Vec3<f64>, shininess: u32) -> PhongMaterial<f64> {
-    PhongMaterial {
+const fn glossy(colour: Vec3<f64>, shininess: u32) -> whitted::Material<f64> {
+    whitted::Material {
         ambient: 1.0,
         diffuse: 0.75,
         specular: 0.6,
         shininess,
-        ..PhongMaterial::matte(colour)
+        ..whitted::Material::matte(colour)
     }
 }
 
 /// The materials with each term scaled by `a`, `d`, `s` (1 keeps it, 0 removes it).
-const fn terms(a: f64, d: f64, s: f64) -> [PhongMaterial<f64>; 4] {
+const fn terms(a: f64, d: f64, s: f64) -> [whitted::Material<f64>; 4] {
     let mut out = FULL;
     let mut i = 0;
     while i < out.len() {
@@ -72,34 +70,34 @@ const fn terms(a: f64, d: f64, s: f64) -> [PhongMaterial<f64>; 4] {
     out
 }
 
-static AMBIENT: [PhongMaterial<f64>; 4] = terms(1.0, 0.0, 0.0);
-static DIFFUSE: [PhongMaterial<f64>; 4] = terms(0.0, 1.0, 0.0);
-static SPECULAR: [PhongMaterial<f64>; 4] = terms(0.0, 0.0, 1.0);
-static ALL: [PhongMaterial<f64>; 4] = FULL;
+static AMBIENT: [whitted::Material<f64>; 4] = terms(1.0, 0.0, 0.0);
+static DIFFUSE: [whitted::Material<f64>; 4] = terms(0.0, 1.0, 0.0);
+static SPECULAR: [whitted::Material<f64>; 4] = terms(0.0, 0.0, 1.0);
+static ALL: [whitted::Material<f64>; 4] = FULL;
 
-static OBJECTS: [Object<'static, f64>; 4] = [
-    Object::new(
+static OBJECTS: [whitted::Object<'static, f64>; 4] = [
+    whitted::Object::new(
         Shape::Sphere(Sphere::new(Vec3::new(-2.2, 0.0, 1.0), 1.0)),
         0,
     ),
-    Object::new(Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.4, 1.0), 1.0)), 1),
-    Object::new(Shape::Sphere(Sphere::new(Vec3::new(2.2, 0.0, 1.0), 1.0)), 2),
-    Object::new(
+    whitted::Object::new(Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.4, 1.0), 1.0)), 1),
+    whitted::Object::new(Shape::Sphere(Sphere::new(Vec3::new(2.2, 0.0, 1.0), 1.0)), 2),
+    whitted::Object::new(
         Shape::Plane(Plane::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0))),
         3,
     ),
 ];
-static LIGHTS: [Light<f64>; 1] = [Light::Point {
+static LIGHTS: [whitted::Light<f64>; 1] = [whitted::Light::Point {
     position: Vec3::new(-3.0, -6.0, 7.0),
     colour: Vec3::new(1.0, 1.0, 1.0),
 }];
 
-const fn world(materials: &'static [PhongMaterial<f64>]) -> World<'static, f64> {
-    World::new(
+const fn world(materials: &'static [whitted::Material<f64>]) -> whitted::World<'static, f64> {
+    whitted::World::new(
         &OBJECTS,
         materials,
         &LIGHTS,
-        Camera::LookAt(LookAt::pinhole(
+        whitted::Camera::LookAt(whitted::LookAt::pinhole(
             Vec3::new(0.0, -8.0, 3.2),
             Vec3::new(0.0, 0.0, 0.8),
             Vec3::new(0.0, 0.0, 1.0),
@@ -110,7 +108,7 @@ const fn world(materials: &'static [PhongMaterial<f64>]) -> World<'static, f64> 
     )
 }
 
-static WORLDS: [(World<'static, f64>, &str); 4] = [
+static WORLDS: [(whitted::World<'static, f64>, &str); 4] = [
     (world(&AMBIENT), "ambient  k_A"),
     (world(&DIFFUSE), "diffuse  k_D (N·L)"),
     (world(&SPECULAR), "specular  k_S (R·E)^n,  n = 5, 30, 300"),
@@ -118,7 +116,7 @@ static WORLDS: [(World<'static, f64>, &str); 4] = [
 ];
 
 fn main() -> Res {
-    let settings = WorldSettings::new(W, H);
+    let settings = whitted::Settings::new(W, H);
     let mut rendered = Vec::new();
     for (world, _) in &WORLDS {
         rendered.push(render_world(world, &settings)?);
@@ -126,16 +124,16 @@ fn main() -> Res {
 
     // The sum, checked before the picture is rounded to bytes (and with a black
     // background, which would otherwise be counted three times).
-    let black: Vec<World<'static, f64>> = WORLDS
+    let black: Vec<whitted::World<'static, f64>> = WORLDS
         .iter()
-        .map(|(w, _)| World {
+        .map(|(w, _)| whitted::World {
             background: Vec3::ZERO,
             ..*w
         })
         .collect();
     let renderers = black
         .iter()
-        .map(|w| WorldRenderer::new(w, &settings))
+        .map(|w| whitted::Renderer::new(w, &settings))
         .collect::<Result<Vec<_>, _>>()?;
     let mut worst = 0.0_f64;
     for y in 0..H {

@@ -14,7 +14,7 @@
 //!
 //! A point light gives *hard* shadows: each point sees it or not. A real light has a size,
 //! and a point near a shadow's edge sees part of it: the *penumbra* ("blurred edges" in
-//! the lecture's list). The core samples area lights: `Light::Rectangle` with
+//! the lecture's list). The core samples area lights: `whitted::Light::Rectangle` with
 //! `samples = k` sends `k x k` shadow rays per shading point to jittered points of the
 //! rectangle and scales the light by the fraction that get through. Few samples make a
 //! noisy penumbra; more make it smooth, at `k^2` times the shadow rays ("num shadow rays"
@@ -29,40 +29,40 @@
 mod common;
 
 use cardray::shapes::{AaBox, Cylinder, Extent, Plane, Shape, Sphere};
-use cardray::{Camera, Light, LookAt, Object, PhongMaterial, Vec3, World, WorldSettings};
+use cardray::{Vec3, whitted};
 use common::{BACKDROP, Res, grid, ms, render_world};
 
 const W: u32 = 256;
 const H: u32 = 192;
 
-static MATERIALS: [PhongMaterial<f64>; 4] = [
-    PhongMaterial::matte(Vec3::new(0.75, 0.75, 0.72)),
-    PhongMaterial {
+static MATERIALS: [whitted::Material<f64>; 4] = [
+    whitted::Material::matte(Vec3::new(0.75, 0.75, 0.72)),
+    whitted::Material {
         specular: 0.4,
         shininess: 40,
-        ..PhongMaterial::matte(Vec3::new(0.9, 0.3, 0.25))
+        ..whitted::Material::matte(Vec3::new(0.9, 0.3, 0.25))
     },
-    PhongMaterial::matte(Vec3::new(0.3, 0.5, 0.9)),
-    PhongMaterial::matte(Vec3::new(0.95, 0.75, 0.25)),
+    whitted::Material::matte(Vec3::new(0.3, 0.5, 0.9)),
+    whitted::Material::matte(Vec3::new(0.95, 0.75, 0.25)),
 ];
 
-static OBJECTS: [Object<'static, f64>; 4] = [
-    Object::new(
+static OBJECTS: [whitted::Object<'static, f64>; 4] = [
+    whitted::Object::new(
         Shape::Plane(Plane::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0))),
         0,
     ),
-    Object::new(
+    whitted::Object::new(
         Shape::Sphere(Sphere::new(Vec3::new(-1.1, 0.3, 0.9), 0.9)),
         1,
     ),
-    Object::new(
+    whitted::Object::new(
         Shape::AaBox(AaBox::new(
             Vec3::new(0.6, -0.9, 0.0),
             Vec3::new(1.6, 0.1, 1.0),
         )),
         2,
     ),
-    Object::new(
+    whitted::Object::new(
         Shape::Cylinder(Cylinder::new(
             0.3,
             Extent::Capped {
@@ -78,8 +78,8 @@ const WHITE: Vec3<f64> = Vec3::new(1.0, 1.0, 1.0);
 /// The light's centre; the area lights are 2 x 2 squares around it.
 const CENTRE: Vec3<f64> = Vec3::new(-4.0, -2.5, 4.0);
 
-const fn square_light(samples: u32) -> Light<f64> {
-    Light::Rectangle {
+const fn square_light(samples: u32) -> whitted::Light<f64> {
+    whitted::Light::Rectangle {
         corner: Vec3::new(CENTRE.x - 1.0, CENTRE.y - 1.0, CENTRE.z),
         edge_u: Vec3::new(2.0, 0.0, 0.0),
         edge_v: Vec3::new(0.0, 2.0, 0.0),
@@ -88,19 +88,19 @@ const fn square_light(samples: u32) -> Light<f64> {
     }
 }
 
-static POINT: [Light<f64>; 1] = [Light::Point {
+static POINT: [whitted::Light<f64>; 1] = [whitted::Light::Point {
     position: CENTRE,
     colour: WHITE,
 }];
-static SQUARE_2: [Light<f64>; 1] = [square_light(2)];
-static SQUARE_8: [Light<f64>; 1] = [square_light(8)];
+static SQUARE_2: [whitted::Light<f64>; 1] = [square_light(2)];
+static SQUARE_8: [whitted::Light<f64>; 1] = [square_light(8)];
 
-const fn world(lights: &'static [Light<f64>]) -> World<'static, f64> {
-    World::new(
+const fn world(lights: &'static [whitted::Light<f64>]) -> whitted::World<'static, f64> {
+    whitted::World::new(
         &OBJECTS,
         &MATERIALS,
         lights,
-        Camera::LookAt(LookAt::pinhole(
+        whitted::Camera::LookAt(whitted::LookAt::pinhole(
             Vec3::new(1.5, -7.5, 3.6),
             Vec3::new(0.0, 0.0, 0.6),
             Vec3::new(0.0, 0.0, 1.0),
@@ -111,14 +111,14 @@ const fn world(lights: &'static [Light<f64>]) -> World<'static, f64> {
     )
 }
 
-static WORLDS: [(World<'static, f64>, &str, u32); 3] = [
+static WORLDS: [(whitted::World<'static, f64>, &str, u32); 3] = [
     (world(&POINT), "point light: hard", 1),
     (world(&SQUARE_2), "area light, 2 × 2 shadow rays", 4),
     (world(&SQUARE_8), "area light, 8 × 8 shadow rays", 64),
 ];
 
 fn main() -> Res {
-    let settings = WorldSettings::new(W, H);
+    let settings = whitted::Settings::new(W, H);
     let mut rendered = Vec::new();
     let mut report = Vec::new();
     for (world, _, rays) in &WORLDS {

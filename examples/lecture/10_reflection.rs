@@ -19,7 +19,7 @@
 //! camera shows only in the mirrors.
 //!
 //! Read `WhittedTracer::trace` and `reflect` in `core/src/whitted.rs` beside this; the
-//! mirror material is `PhongMaterial::mirror()` with a little tint and a highlight
+//! mirror material is `whitted::Material::mirror()` with a little tint and a highlight
 //! (`core/src/material.rs`). The example prints each depth's render time.
 //!
 //! Run: `cargo run --release --example 10-reflection`
@@ -28,38 +28,36 @@
 mod common;
 
 use cardray::shapes::{Cylinder, Extent, FillRule, Plane, Polygon, Shape, Sphere};
-use cardray::{
-    Camera, Light, LookAt, Object, PhongMaterial, Transform, Vec3, World, WorldSettings,
-};
+use cardray::{Vec3, geom, whitted};
 use common::{BACKDROP, Res, dark_squares, grid, ms, render_world};
 
 const W: u32 = 256;
 const H: u32 = 192;
 
-static MATERIALS: [PhongMaterial<f64>; 6] = [
-    PhongMaterial::matte(Vec3::new(0.85, 0.85, 0.82)),
-    PhongMaterial::matte(Vec3::new(0.2, 0.22, 0.28)),
+static MATERIALS: [whitted::Material<f64>; 6] = [
+    whitted::Material::matte(Vec3::new(0.85, 0.85, 0.82)),
+    whitted::Material::matte(Vec3::new(0.2, 0.22, 0.28)),
     // A mirror: 85 % reflection, slightly warm, with a highlight.
-    PhongMaterial {
+    whitted::Material {
         colour: Vec3::new(1.0, 0.95, 0.85),
         specular: 0.6,
         shininess: 80,
         reflection: 0.85,
-        ..PhongMaterial::mirror()
+        ..whitted::Material::mirror()
     },
-    PhongMaterial {
+    whitted::Material {
         specular: 0.4,
         shininess: 30,
-        ..PhongMaterial::matte(Vec3::new(0.9, 0.25, 0.2))
+        ..whitted::Material::matte(Vec3::new(0.9, 0.25, 0.2))
     },
-    PhongMaterial::matte(Vec3::new(0.95, 0.75, 0.2)),
+    whitted::Material::matte(Vec3::new(0.95, 0.75, 0.2)),
     // The wall behind the camera: seen only in the mirrors.
-    PhongMaterial::matte(Vec3::new(0.45, 0.6, 0.85)),
+    whitted::Material::matte(Vec3::new(0.45, 0.6, 0.85)),
 ];
 
 /// Moves the cylinder back between the mirrors (a `const`: the inverse is computed at
 /// compile time).
-const BEHIND: Transform<f64> = match Transform::<f64>::try_from_rows([
+const BEHIND: geom::Transform<f64> = match geom::Transform::<f64>::try_from_rows([
     [1.0, 0.0, 0.0, 0.05],
     [0.0, 1.0, 0.0, 2.3],
     [0.0, 0.0, 1.0, 0.0],
@@ -68,28 +66,28 @@ const BEHIND: Transform<f64> = match Transform::<f64>::try_from_rows([
     Err(_) => panic!("a translation is invertible"),
 };
 
-static OBJECTS: [Object<'static, f64>; 6] = [
-    Object::new(
+static OBJECTS: [whitted::Object<'static, f64>; 6] = [
+    whitted::Object::new(
         Shape::Plane(Plane::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0))),
         0,
     ),
-    Object::new(
+    whitted::Object::new(
         Shape::Plane(Plane::new(
             Vec3::new(0.0, -14.0, 0.0),
             Vec3::new(0.0, 1.0, 0.0),
         )),
         5,
     ),
-    Object::new(
+    whitted::Object::new(
         Shape::Sphere(Sphere::new(Vec3::new(-1.3, 0.6, 1.1), 1.1)),
         2,
     ),
-    Object::new(Shape::Sphere(Sphere::new(Vec3::new(1.4, 0.9, 1.0), 1.0)), 2),
-    Object::new(
+    whitted::Object::new(Shape::Sphere(Sphere::new(Vec3::new(1.4, 0.9, 1.0), 1.0)), 2),
+    whitted::Object::new(
         Shape::Sphere(Sphere::new(Vec3::new(0.1, -0.9, 0.45), 0.45)),
         3,
     ),
-    Object::transformed(
+    whitted::Object::transformed(
         Shape::Cylinder(Cylinder::new(
             0.25,
             Extent::Capped {
@@ -102,7 +100,7 @@ static OBJECTS: [Object<'static, f64>; 6] = [
     ),
 ];
 
-static LIGHTS: [Light<f64>; 1] = [Light::Point {
+static LIGHTS: [whitted::Light<f64>; 1] = [whitted::Light::Point {
     position: Vec3::new(-3.0, -4.0, 6.0),
     colour: Vec3::new(1.0, 1.0, 1.0),
 }];
@@ -110,16 +108,18 @@ static LIGHTS: [Light<f64>; 1] = [Light::Point {
 fn main() -> Res {
     // The floor's dark squares, then the scene's objects.
     let tiles = dark_squares(12, 1.0);
-    let mut objects: Vec<Object<'_, f64>> = tiles
+    let mut objects: Vec<whitted::Object<'_, f64>> = tiles
         .iter()
-        .map(|square| Object::new(Shape::Polygon(Polygon::new(square, FillRule::Convex)), 1))
+        .map(|square| {
+            whitted::Object::new(Shape::Polygon(Polygon::new(square, FillRule::Convex)), 1)
+        })
         .collect();
     objects.extend_from_slice(&OBJECTS);
-    let world = World::new(
+    let world = whitted::World::new(
         &objects,
         &MATERIALS,
         &LIGHTS,
-        Camera::LookAt(LookAt::pinhole(
+        whitted::Camera::LookAt(whitted::LookAt::pinhole(
             Vec3::new(0.6, -7.0, 2.6),
             Vec3::new(0.0, 0.5, 0.8),
             Vec3::new(0.0, 0.0, 1.0),
@@ -139,9 +139,9 @@ fn main() -> Res {
     let mut rendered = Vec::new();
     let mut report = Vec::new();
     for depth in depths {
-        let settings = WorldSettings {
+        let settings = whitted::Settings {
             depth,
-            ..WorldSettings::new(W, H)
+            ..whitted::Settings::new(W, H)
         };
         let r = render_world(&world, &settings)?;
         report.push(format!("depth {depth} {}", ms(r.time)));

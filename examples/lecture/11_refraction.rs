@@ -23,13 +23,13 @@
 //! checkerboard: the larger `n`, the stronger the bending (a sphere of high index
 //! turns the world behind it upside down). The second is a glass cube (`n = 1.5`) through
 //! the core's renderer. The third follows the same eye rays through the cube with the
-//! formulas above (the hits are the core's `Object::intersect`) and colours each pixel
+//! formulas above (the hits are the core's `whitted::Object::intersect`) and colours each pixel
 //! by how many times its ray is totally internally reflected before it gets out: the cube's
 //! side faces shine like mirrors from inside. A sphere never does this: a ray that got in
 //! meets the surface again at the angle it entered, below the critical angle.
 //!
 //! Read the `transmission` branch of `WhittedTracer::trace` in `core/src/whitted.rs` and
-//! `PhongMaterial::glass` in `core/src/material.rs` beside this.
+//! `whitted::Material::glass` in `core/src/material.rs` beside this.
 //!
 //! Run: `cargo run --release --example 11-refraction`
 
@@ -37,10 +37,7 @@
 mod common;
 
 use cardray::shapes::{AaBox, FillRule, Plane, Polygon, Shape, Sphere};
-use cardray::{
-    Camera, Light, LookAt, Object, PhongMaterial, Ray, Transform, TransformError, Vec3, World,
-    WorldSettings,
-};
+use cardray::{Ray, Vec3, geom, whitted};
 use common::{BACKDROP, Canvas, Pinhole, Res, dark_squares, grid, ms, render_world, rgb};
 
 const W: u32 = 256;
@@ -48,38 +45,38 @@ const H: u32 = 192;
 const GLASS_INDEX: f64 = 1.5;
 
 /// Clear glass with a highlight.
-const fn glass(n: f64) -> PhongMaterial<f64> {
-    PhongMaterial {
+const fn glass(n: f64) -> whitted::Material<f64> {
+    whitted::Material {
         specular: 0.6,
         shininess: 120,
-        ..PhongMaterial::glass(n)
+        ..whitted::Material::glass(n)
     }
 }
 
-static MATERIALS: [PhongMaterial<f64>; 8] = [
-    PhongMaterial::matte(Vec3::new(0.85, 0.85, 0.82)),
-    PhongMaterial::matte(Vec3::new(0.2, 0.22, 0.3)),
-    PhongMaterial::matte(Vec3::new(0.9, 0.3, 0.2)),
-    PhongMaterial::matte(Vec3::new(0.95, 0.75, 0.2)),
+static MATERIALS: [whitted::Material<f64>; 8] = [
+    whitted::Material::matte(Vec3::new(0.85, 0.85, 0.82)),
+    whitted::Material::matte(Vec3::new(0.2, 0.22, 0.3)),
+    whitted::Material::matte(Vec3::new(0.9, 0.3, 0.2)),
+    whitted::Material::matte(Vec3::new(0.95, 0.75, 0.2)),
     glass(1.1),
     glass(GLASS_INDEX),
     glass(2.42),
-    PhongMaterial::matte(Vec3::new(0.25, 0.6, 0.9)),
+    whitted::Material::matte(Vec3::new(0.25, 0.6, 0.9)),
 ];
 
 /// What stands behind the glass.
-static BACKGROUND: [Object<'static, f64>; 5] = [
-    Object::new(
+static BACKGROUND: [whitted::Object<'static, f64>; 5] = [
+    whitted::Object::new(
         Shape::Plane(Plane::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0))),
         0,
     ),
-    Object::new(
+    whitted::Object::new(
         Shape::Sphere(Sphere::new(Vec3::new(-2.4, 4.0, 0.8), 0.8)),
         2,
     ),
-    Object::new(Shape::Sphere(Sphere::new(Vec3::new(2.6, 4.5, 0.8), 0.8)), 7),
-    Object::new(Shape::Sphere(Sphere::new(Vec3::new(0.0, 3.2, 0.7), 0.7)), 3),
-    Object::new(
+    whitted::Object::new(Shape::Sphere(Sphere::new(Vec3::new(2.6, 4.5, 0.8), 0.8)), 7),
+    whitted::Object::new(Shape::Sphere(Sphere::new(Vec3::new(0.0, 3.2, 0.7), 0.7)), 3),
+    whitted::Object::new(
         Shape::AaBox(AaBox::new(
             Vec3::new(-1.0, 6.0, 0.0),
             Vec3::new(1.0, 6.5, 3.0),
@@ -88,23 +85,23 @@ static BACKGROUND: [Object<'static, f64>; 5] = [
     ),
 ];
 
-static SPHERES: [Object<'static, f64>; 3] = [
-    Object::new(
+static SPHERES: [whitted::Object<'static, f64>; 3] = [
+    whitted::Object::new(
         Shape::Sphere(Sphere::new(Vec3::new(-2.1, 0.0, 0.9), 0.9)),
         4,
     ),
-    Object::new(Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.0, 0.9), 0.9)), 5),
-    Object::new(Shape::Sphere(Sphere::new(Vec3::new(2.1, 0.0, 0.9), 0.9)), 6),
+    whitted::Object::new(Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.0, 0.9), 0.9)), 5),
+    whitted::Object::new(Shape::Sphere(Sphere::new(Vec3::new(2.1, 0.0, 0.9), 0.9)), 6),
 ];
 
-static LIGHTS: [Light<f64>; 1] = [Light::Point {
+static LIGHTS: [whitted::Light<f64>; 1] = [whitted::Light::Point {
     position: Vec3::new(-2.0, 2.5, 9.0),
     colour: Vec3::new(1.0, 1.0, 1.0),
 }];
 
 /// The unit cube turned 35° about z, tilted 25° about x, lifted to stand on one corner's
 /// height of 1.6.
-fn cube_transform() -> Res<Transform<f64>> {
+fn cube_transform() -> Res<geom::Transform<f64>> {
     let (sz, cz) = 35.0_f64.to_radians().sin_cos();
     let (sx, cx) = 25.0_f64.to_radians().sin_cos();
     let s = 1.1;
@@ -114,7 +111,7 @@ fn cube_transform() -> Res<Transform<f64>> {
         [sz * s, cz * cx * s, -cz * sx * s, 0.0],
         [0.0, sx * s, cx * s, 1.6],
     ];
-    Ok(Transform::<f64>::try_from_rows(m).map_err(TransformError::reason)?)
+    Ok(geom::Transform::<f64>::try_from_rows(m).map_err(geom::TransformError::reason)?)
 }
 
 /// `D` refracted at a surface with unit normal `n` facing it, for `eta = n_1 / n_2`;
@@ -132,7 +129,7 @@ fn reflect(d: Vec3<f64>, n: Vec3<f64>) -> Vec3<f64> {
 
 /// How many total internal reflections the eye ray suffers inside `cube` before leaving
 /// (at most 8), or `None` if it misses.
-fn internal_reflections(cube: &Object<'_, f64>, ray: &Ray<f64>) -> Option<u32> {
+fn internal_reflections(cube: &whitted::Object<'_, f64>, ray: &Ray<f64>) -> Option<u32> {
     let entry = cube.intersect(ray, 0.0, f64::INFINITY)?;
     let mut p = ray.at(entry.t);
     let mut d = refract(ray.dir, entry.normal, 1.0 / GLASS_INDEX)?;
@@ -152,9 +149,11 @@ fn internal_reflections(cube: &Object<'_, f64>, ray: &Ray<f64>) -> Option<u32> {
 
 fn main() -> Res {
     let tiles = dark_squares(10, 1.0);
-    let mut scene: Vec<Object<'_, f64>> = tiles
+    let mut scene: Vec<whitted::Object<'_, f64>> = tiles
         .iter()
-        .map(|square| Object::new(Shape::Polygon(Polygon::new(square, FillRule::Convex)), 1))
+        .map(|square| {
+            whitted::Object::new(Shape::Polygon(Polygon::new(square, FillRule::Convex)), 1)
+        })
         .collect();
     scene.extend_from_slice(&BACKGROUND);
     let (eye, target, up) = (
@@ -162,16 +161,16 @@ fn main() -> Res {
         Vec3::new(0.0, 0.0, 1.0),
         Vec3::new(0.0, 0.0, 1.0),
     );
-    let camera = Camera::LookAt(LookAt::pinhole(eye, target, up, 36.0));
-    let settings = WorldSettings {
+    let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(eye, target, up, 36.0));
+    let settings = whitted::Settings {
         depth: 6,
-        ..WorldSettings::new(W, H)
+        ..whitted::Settings::new(W, H)
     };
 
     let mut with_spheres = scene.clone();
     with_spheres.extend_from_slice(&SPHERES);
     let world = |objects| {
-        World::new(
+        whitted::World::new(
             objects,
             &MATERIALS,
             &LIGHTS,
@@ -182,7 +181,7 @@ fn main() -> Res {
     };
     let spheres = render_world(&world(&with_spheres), &settings)?;
 
-    let cube = Object::transformed(
+    let cube = whitted::Object::transformed(
         Shape::AaBox(AaBox::new(
             Vec3::new(-0.5, -0.5, -0.5),
             Vec3::new(0.5, 0.5, 0.5),

@@ -22,9 +22,9 @@
 //! edges: a star of thin triangles and stripes converging on the horizon. Each panel
 //! is rendered at 160 x 120 and shown enlarged 2x so the pixels can be seen; a jittered
 //! 3 x 3 spends about what adaptive sampling does, and the last panel shows where
-//! adaptive sampling spent its rays (`WorldRenderer::radiance` returns the count). The example
+//! adaptive sampling spent its rays (`whitted::Renderer::radiance` returns the count). The example
 //! prints the camera rays per pixel each method took (`RenderStats::samples`) and its
-//! time. Read `core/src/sampling.rs` and `WorldRenderer::radiance` and `adaptive` in
+//! time. Read `core/src/sampling.rs` and `whitted::Renderer::radiance` and `adaptive` in
 //! `core/src/world_render.rs` beside this.
 //!
 //! Run: `cargo run --release --example 12-anti-aliasing`
@@ -33,9 +33,7 @@
 mod common;
 
 use cardray::shapes::{FillRule, Plane, Polygon, Shape, Triangle};
-use cardray::{
-    Camera, LookAt, Object, PhongMaterial, Sampling, Vec3, World, WorldRenderer, WorldSettings,
-};
+use cardray::{Vec3, whitted};
 use common::{BACKDROP, Canvas, Res, grid, mix, ms, render_world, rgb};
 
 const W: u32 = 160;
@@ -43,14 +41,14 @@ const H: u32 = 120;
 const SPOKES: u32 = 18;
 
 /// Flat colours: ambient only (`k_A = 1`, no diffuse, no specular).
-const fn flat(r: f64, g: f64, b: f64) -> PhongMaterial<f64> {
-    PhongMaterial {
+const fn flat(r: f64, g: f64, b: f64) -> whitted::Material<f64> {
+    whitted::Material {
         diffuse: 0.0,
-        ..PhongMaterial::matte(Vec3::new(r, g, b))
+        ..whitted::Material::matte(Vec3::new(r, g, b))
     }
 }
 
-static MATERIALS: [PhongMaterial<f64>; 3] = [
+static MATERIALS: [whitted::Material<f64>; 3] = [
     flat(0.92, 0.92, 0.88),
     flat(0.12, 0.14, 0.2),
     flat(0.9, 0.28, 0.2),
@@ -58,21 +56,21 @@ static MATERIALS: [PhongMaterial<f64>; 3] = [
 
 /// Adaptive sampling's settings: split a square while its corners differ by more than
 /// 0.1 in a channel, at most twice (so 4 to 29 rays a pixel).
-const ADAPTIVE: Sampling = Sampling::Adaptive {
+const ADAPTIVE: whitted::Sampling = whitted::Sampling::Adaptive {
     threshold: 0.1,
     max_depth: 2,
 };
 
-static METHODS: [(Sampling, &str); 5] = [
-    (Sampling::Centre, "centre: 1 ray"),
-    (Sampling::Regular { n: 4 }, "regular 4 × 4"),
-    (Sampling::Jittered { n: 4 }, "jittered 4 × 4"),
-    (Sampling::Jittered { n: 3 }, "jittered 3 × 3"),
+static METHODS: [(whitted::Sampling, &str); 5] = [
+    (whitted::Sampling::Centre, "centre: 1 ray"),
+    (whitted::Sampling::Regular { n: 4 }, "regular 4 × 4"),
+    (whitted::Sampling::Jittered { n: 4 }, "jittered 4 × 4"),
+    (whitted::Sampling::Jittered { n: 3 }, "jittered 3 × 3"),
     (ADAPTIVE, "adaptive"),
 ];
 
 fn main() -> Res {
-    let mut objects: Vec<Object<'_, f64>> = vec![Object::new(
+    let mut objects: Vec<whitted::Object<'_, f64>> = vec![whitted::Object::new(
         Shape::Plane(Plane::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0))),
         0,
     )];
@@ -92,7 +90,7 @@ fn main() -> Res {
     objects.extend(
         stripes
             .iter()
-            .map(|q| Object::new(Shape::Polygon(Polygon::new(q, FillRule::Convex)), 1)),
+            .map(|q| whitted::Object::new(Shape::Polygon(Polygon::new(q, FillRule::Convex)), 1)),
     );
     // The star: thin triangles from a centre, standing in the plane y = 2.
     let (centre, radius) = (Vec3::new(-0.9, 2.0, 1.45), 1.1);
@@ -107,13 +105,13 @@ fn main() -> Res {
     for i in 0..SPOKES {
         let a = f64::from(i) * step;
         let tri = Triangle::flat([centre, spoke(a), spoke(a + 0.5 * step)]);
-        objects.push(Object::new(Shape::Triangle(tri), 2));
+        objects.push(whitted::Object::new(Shape::Triangle(tri), 2));
     }
-    let world = World::new(
+    let world = whitted::World::new(
         &objects,
         &MATERIALS,
         &[],
-        Camera::LookAt(LookAt::pinhole(
+        whitted::Camera::LookAt(whitted::LookAt::pinhole(
             Vec3::new(0.0, -3.0, 1.2),
             Vec3::new(0.0, 2.0, 0.9),
             Vec3::new(0.0, 0.0, 1.0),
@@ -126,15 +124,15 @@ fn main() -> Res {
     let mut panels = Vec::new();
     let mut report = Vec::new();
     for (sampling, name) in &METHODS {
-        let settings = WorldSettings {
+        let settings = whitted::Settings {
             sampling: *sampling,
             seed: 1,
-            ..WorldSettings::new(W, H)
+            ..whitted::Settings::new(W, H)
         };
         let r = render_world(&world, &settings)?;
         let per_pixel = r.stats.samples as f64 / r.stats.pixels as f64;
         report.push(format!("{name} {per_pixel:.1} rays/pixel {}", ms(r.time)));
-        let label = if matches!(sampling, Sampling::Adaptive { .. }) {
+        let label = if matches!(sampling, whitted::Sampling::Adaptive { .. }) {
             format!("adaptive: {per_pixel:.1} rays on average")
         } else {
             (*name).to_owned()
@@ -142,11 +140,11 @@ fn main() -> Res {
         panels.push((r.canvas.enlarged(2), label));
     }
     // Where adaptive sampling spent its rays: 4 (dark) to 29 (bright) per pixel.
-    let renderer = WorldRenderer::new(
+    let renderer = whitted::Renderer::new(
         &world,
-        &WorldSettings {
+        &whitted::Settings {
             sampling: ADAPTIVE,
-            ..WorldSettings::new(W, H)
+            ..whitted::Settings::new(W, H)
         },
     )?;
     let heat = Canvas::from_fn(W, H, |x, y| {

@@ -21,7 +21,7 @@
 //!
 //! Panels: a pinhole (`aperture = 0`), then the lens focused on the nearest sphere, then
 //! on the farthest. Read `CameraRays::ray` and `concentric_disc` in `core/src/look_at.rs`
-//! beside this (`LookAt { aperture, focus_distance, .. }`).
+//! beside this (`whitted::LookAt { aperture, focus_distance, .. }`).
 //!
 //! Run: `cargo run --release --example 13-depth-of-field`
 
@@ -29,7 +29,7 @@
 mod common;
 
 use cardray::shapes::{Plane, Shape, Sphere};
-use cardray::{Camera, Light, LookAt, Object, PhongMaterial, Sampling, Vec3, World, WorldSettings};
+use cardray::{Vec3, whitted};
 use common::{BACKDROP, Res, grid, ms, render_world};
 
 const W: u32 = 224;
@@ -40,16 +40,16 @@ const APERTURE: f64 = 0.15;
 const EYE: Vec3<f64> = Vec3::new(0.0, -4.0, 1.0);
 const TARGET: Vec3<f64> = Vec3::new(1.1, 4.0, 0.5);
 
-const fn ball(colour: Vec3<f64>) -> PhongMaterial<f64> {
-    PhongMaterial {
+const fn ball(colour: Vec3<f64>) -> whitted::Material<f64> {
+    whitted::Material {
         specular: 0.5,
         shininess: 60,
-        ..PhongMaterial::matte(colour)
+        ..whitted::Material::matte(colour)
     }
 }
 
-static MATERIALS: [PhongMaterial<f64>; 6] = [
-    PhongMaterial::matte(Vec3::new(0.6, 0.6, 0.62)),
+static MATERIALS: [whitted::Material<f64>; 6] = [
+    whitted::Material::matte(Vec3::new(0.6, 0.6, 0.62)),
     ball(Vec3::new(0.9, 0.25, 0.2)),
     ball(Vec3::new(0.95, 0.65, 0.15)),
     ball(Vec3::new(0.3, 0.75, 0.3)),
@@ -66,7 +66,7 @@ static SPHERES: [(Vec3<f64>, f64); 5] = [
     (Vec3::new(4.4, 12.0, 0.7), 0.7),
 ];
 
-static LIGHTS: [Light<f64>; 1] = [Light::Point {
+static LIGHTS: [whitted::Light<f64>; 1] = [whitted::Light::Point {
     position: Vec3::new(-3.0, -3.0, 6.0),
     colour: Vec3::new(1.0, 1.0, 1.0),
 }];
@@ -77,7 +77,7 @@ fn depth(p: Vec3<f64>) -> f64 {
 }
 
 fn main() -> Res {
-    let mut objects = vec![Object::new(
+    let mut objects = vec![whitted::Object::new(
         Shape::Plane(Plane::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0))),
         0,
     )];
@@ -85,7 +85,7 @@ fn main() -> Res {
         SPHERES
             .iter()
             .enumerate()
-            .map(|(i, &(c, r))| Object::new(Shape::Sphere(Sphere::new(c, r)), i + 1)),
+            .map(|(i, &(c, r))| whitted::Object::new(Shape::Sphere(Sphere::new(c, r)), i + 1)),
     );
     let (near, far) = (depth(SPHERES[0].0), depth(SPHERES[4].0));
     let lenses = [
@@ -101,27 +101,27 @@ fn main() -> Res {
     let mut panels = Vec::new();
     let mut report = Vec::new();
     for (aperture, focus, label) in lenses {
-        let world = World::new(
+        let world = whitted::World::new(
             &objects,
             &MATERIALS,
             &LIGHTS,
-            Camera::LookAt(LookAt {
+            whitted::Camera::LookAt(whitted::LookAt {
                 aperture,
                 focus_distance: focus,
-                ..LookAt::pinhole(EYE, TARGET, Vec3::new(0.0, 0.0, 1.0), VFOV)
+                ..whitted::LookAt::pinhole(EYE, TARGET, Vec3::new(0.0, 0.0, 1.0), VFOV)
             }),
             Vec3::new(0.2, 0.2, 0.22),
             BACKDROP,
         );
         let sampling = if aperture > 0.0 {
-            Sampling::Jittered { n: 6 }
+            whitted::Sampling::Jittered { n: 6 }
         } else {
-            Sampling::Centre
+            whitted::Sampling::Centre
         };
-        let settings = WorldSettings {
+        let settings = whitted::Settings {
             sampling,
             seed: 7,
-            ..WorldSettings::new(W, H)
+            ..whitted::Settings::new(W, H)
         };
         let r = render_world(&world, &settings)?;
         report.push(format!(

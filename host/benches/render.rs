@@ -1,8 +1,8 @@
 //! Criterion benchmarks of whole-picture renders.
 //!
 //! - `listing_512/f64` and `listing_512/f32`: the lecture listing's scene
-//!   (`examples/scenes/minray.h`) at 512x512, depth 3, [`MinrayVariant::Listing`], each
-//!   number format with its default [`HitStrategy`] (`f64`: `Original`, `f32`: `Robust`).
+//!   (`examples/scenes/minray.h`) at 512x512, depth 3, [`minray::Variant::Listing`], each
+//!   number format with its default [`minray::HitStrategy`] (`f64`: `Original`, `f32`: `Robust`).
 //! - `card_32/f64`: the same scene with the 1987 card's constants at 32x32.
 //!
 //! Every pixel is folded into a checksum that goes through [`black_box`], so the render
@@ -14,18 +14,16 @@ use core::convert::Infallible;
 use std::hint::black_box;
 use std::time::Duration;
 
-use cardray::{
-    FnSink, HitStrategy, MinrayVariant, Real, RenderSettings, Rgb8, Scene, Sphere, Vec3, render,
-};
+use cardray::{FnSink, Real, Rgb8, Vec3, minray};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 /// The lecture listing's spheres: `x y z  r g b  radius  kd ks kt kl ir`.
-static SPHERES: [Sphere<f64>; 5] = [
-    Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-    Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
-    Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
-    Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
-    Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
+static SPHERES: [minray::Sphere<f64>; 5] = [
+    minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
+    minray::Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
+    minray::Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
+    minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
+    minray::Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
 ];
 
 /// The listing's ambient colour.
@@ -38,7 +36,7 @@ const SIZE: u32 = 512;
 const DEPTH: u32 = 3;
 
 /// Renders the whole picture and returns a checksum of all its pixels.
-fn render_checksum<R: Real>(scene: &Scene<'_, R>, settings: &RenderSettings) -> u64 {
+fn render_checksum<R: Real>(scene: &minray::Scene<'_, R>, settings: &minray::Settings) -> u64 {
     let mut row = [Rgb8::default(); SIZE as usize];
     let mut checksum = 0u64;
     let mut sink = FnSink(|_y: u32, pixels: &[Rgb8]| {
@@ -48,21 +46,22 @@ fn render_checksum<R: Real>(scene: &Scene<'_, R>, settings: &RenderSettings) -> 
         }
         Ok::<(), Infallible>(())
     });
-    render(scene, settings, &mut row, &mut sink).expect("the listing's scene renders");
+    minray::render(scene, settings, &mut row, &mut sink).expect("the listing's scene renders");
     checksum
 }
 
 /// `listing_512`: the listing's picture in `f64` and in `f32`.
 fn listing_512(c: &mut Criterion) {
-    let scene64 = Scene::new(&SPHERES, Vec3::new(AMBIENT, AMBIENT, AMBIENT), AOV);
-    let settings64 = RenderSettings::square::<f64>(SIZE, DEPTH, MinrayVariant::Listing);
-    assert_eq!(settings64.hit_strategy, HitStrategy::Original);
+    let scene64 = minray::Scene::new(&SPHERES, Vec3::new(AMBIENT, AMBIENT, AMBIENT), AOV);
+    let settings64 = minray::Settings::square::<f64>(SIZE, DEPTH, minray::Variant::Listing);
+    assert_eq!(settings64.hit_strategy, minray::HitStrategy::Original);
 
-    let spheres32: [Sphere<f32>; 5] = SPHERES.each_ref().map(Sphere::<f32>::from_f64);
+    let spheres32: [minray::Sphere<f32>; 5] =
+        SPHERES.each_ref().map(minray::Sphere::<f32>::from_f64);
     let ambient32 = f32::from_f64(AMBIENT);
-    let scene32 = Scene::new(&spheres32, Vec3::new(ambient32, ambient32, ambient32), AOV);
-    let settings32 = RenderSettings::square::<f32>(SIZE, DEPTH, MinrayVariant::Listing);
-    assert_eq!(settings32.hit_strategy, HitStrategy::Robust);
+    let scene32 = minray::Scene::new(&spheres32, Vec3::new(ambient32, ambient32, ambient32), AOV);
+    let settings32 = minray::Settings::square::<f32>(SIZE, DEPTH, minray::Variant::Listing);
+    assert_eq!(settings32.hit_strategy, minray::HitStrategy::Robust);
 
     let mut group = c.benchmark_group("listing_512");
     group
@@ -80,8 +79,8 @@ fn listing_512(c: &mut Criterion) {
 
 /// `card_32`: the card's constants on the same scene, a 32x32 thumbnail in `f64`.
 fn card_32(c: &mut Criterion) {
-    let scene = Scene::new(&SPHERES, Vec3::new(AMBIENT, AMBIENT, AMBIENT), AOV);
-    let settings = RenderSettings::square::<f64>(32, DEPTH, MinrayVariant::Card);
+    let scene = minray::Scene::new(&SPHERES, Vec3::new(AMBIENT, AMBIENT, AMBIENT), AOV);
+    let settings = minray::Settings::square::<f64>(32, DEPTH, minray::Variant::Card);
 
     let mut group = c.benchmark_group("card_32");
     group

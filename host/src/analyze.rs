@@ -19,7 +19,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use cardray::shapes::FillRule;
-use cardray::{Camera, Light, MinrayVariant, Rgb8, Sampling};
+use cardray::{Rgb8, minray, whitted};
 use clap::Args;
 
 use crate::chart::{ChartScene, Config, Format, ImageError, Maths, compare};
@@ -157,8 +157,9 @@ pub fn minray_requirements(file: &SceneFile) -> Requirements {
     r.capacity("row buffer bytes (3 per pixel)", 3 * u64::from(file.width));
     r.shapes.insert("sphere");
     r.features.insert("minray camera".to_owned());
-    let any =
-        |f: fn(&cardray::Material<f64>) -> f64| file.spheres.iter().any(|s| f(&s.material) != 0.0);
+    let any = |f: fn(&cardray::minray::Material<f64>) -> f64| {
+        file.spheres.iter().any(|s| f(&s.material) != 0.0)
+    };
     if any(|m| m.specular) {
         r.features.insert("reflection (ks)".to_owned());
     }
@@ -222,9 +223,11 @@ pub fn world_requirements(file: &WorldFile) -> Requirements {
     r.capacity("materials used", used.len());
     r.capacity("depth", file.settings.depth);
     let camera_rays = match file.settings.sampling {
-        Sampling::Centre => 1,
-        Sampling::Regular { n } | Sampling::Jittered { n } => u64::from(n) * u64::from(n),
-        Sampling::Adaptive { max_depth, .. } => {
+        whitted::Sampling::Centre => 1,
+        whitted::Sampling::Regular { n } | whitted::Sampling::Jittered { n } => {
+            u64::from(n) * u64::from(n)
+        }
+        whitted::Sampling::Adaptive { max_depth, .. } => {
             // Corners, and five more points per split square: at most (2^d + 1)^2.
             let side = (1_u64 << max_depth) + 1;
             side * side
@@ -276,10 +279,10 @@ pub fn world_requirements(file: &WorldFile) -> Requirements {
     for l in &file.lights {
         r.features.insert(
             match l {
-                Light::Point { .. } => "point lights",
-                Light::Directional { .. } => "directional lights",
-                Light::Sphere { .. } => "sphere area lights (soft shadows)",
-                Light::Rectangle { .. } => "rectangle area lights (soft shadows)",
+                whitted::Light::Point { .. } => "point lights",
+                whitted::Light::Directional { .. } => "directional lights",
+                whitted::Light::Sphere { .. } => "sphere area lights (soft shadows)",
+                whitted::Light::Rectangle { .. } => "rectangle area lights (soft shadows)",
             }
             .to_owned(),
         );
@@ -300,17 +303,17 @@ pub fn world_requirements(file: &WorldFile) -> Requirements {
     }
     r.features.insert(
         match file.camera {
-            Camera::Minray { .. } => "minray camera",
-            Camera::LookAt(c) if c.aperture > 0.0 => "thin lens (depth of field)",
-            Camera::LookAt(_) => "look-at pinhole camera",
+            whitted::Camera::Minray { .. } => "minray camera",
+            whitted::Camera::LookAt(c) if c.aperture > 0.0 => "thin lens (depth of field)",
+            whitted::Camera::LookAt(_) => "look-at pinhole camera",
         }
         .to_owned(),
     );
     r.features.insert(match file.settings.sampling {
-        Sampling::Centre => "one camera ray per pixel".to_owned(),
-        Sampling::Regular { n } => format!("regular {n}x{n} supersampling"),
-        Sampling::Jittered { n } => format!("jittered {n}x{n} supersampling"),
-        Sampling::Adaptive { .. } => "adaptive supersampling".to_owned(),
+        whitted::Sampling::Centre => "one camera ray per pixel".to_owned(),
+        whitted::Sampling::Regular { n } => format!("regular {n}x{n} supersampling"),
+        whitted::Sampling::Jittered { n } => format!("jittered {n}x{n} supersampling"),
+        whitted::Sampling::Adaptive { .. } => "adaptive supersampling".to_owned(),
     });
     r
 }
@@ -405,7 +408,7 @@ pub fn least_format(checks: &[FormatCheck], max_share: f64) -> Option<Format> {
 /// sampling and depth) and compares each with `f64`, exact.
 pub fn check_formats(scene: ChartScene<'_>, size: u32, levels: u8) -> Vec<FormatCheck> {
     let (depth, sampling) = match scene {
-        ChartScene::Minray(file, _) => (file.depth, Sampling::Centre),
+        ChartScene::Minray(file, _) => (file.depth, whitted::Sampling::Centre),
         ChartScene::World(file) => (file.settings.depth, file.settings.sampling),
     };
     let size = crate::chart::picture_size(scene, size);
@@ -455,28 +458,29 @@ fn render_all_cores(
     impl crate::chart::InReal for Parallel<'_> {
         type Output = Result<Vec<Rgb8>, String>;
         fn call<R: cardray::Real + Sync>(self) -> Self::Output {
-            use cardray::{
-                RenderSettings, Renderer, Scene, Sphere, Vec3, WorldRenderer, WorldSettings,
-            };
+            use cardray::{Vec3, minray, whitted};
             let (width, height) = self.size;
             match self.scene {
                 ChartScene::Minray(file, variant) => {
-                    let spheres: Vec<Sphere<R>> =
-                        file.spheres.iter().map(Sphere::from_f64).collect();
-                    let scene =
-                        Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
-                    let settings = RenderSettings {
+                    let spheres: Vec<minray::Sphere<R>> =
+                        file.spheres.iter().map(minray::Sphere::from_f64).collect();
+                    let scene = minray::Scene::new(
+                        &spheres,
+                        Vec3::from_f64(file.ambient),
+                        file.aov_degrees,
+                    );
+                    let settings = minray::Settings {
                         width,
                         height,
                         depth: self.config.depth,
                         variant,
-                        hit_strategy: R::DEFAULT_HIT_STRATEGY,
+                        hit_strategy: cardray::minray::HitStrategy::default_for::<R>(),
                     };
-                    let r = Renderer::new(&scene, &settings).map_err(|e| e.to_string())?;
+                    let r = minray::Renderer::new(&scene, &settings).map_err(|e| e.to_string())?;
                     Ok(parallel::render_pixels(&r, Threads::AllCores).0)
                 }
                 ChartScene::World(file) => {
-                    let settings = WorldSettings {
+                    let settings = whitted::Settings {
                         width,
                         height,
                         depth: self.config.depth,
@@ -484,7 +488,7 @@ fn render_all_cores(
                         seed: file.settings.seed,
                     };
                     file.data::<R>().with_world(|world| {
-                        let r = WorldRenderer::new(world, &settings)
+                        let r = whitted::Renderer::new(world, &settings)
                             .map_err(|e| file.locate(&e).message)?;
                         Ok(parallel::render_pixels(&r, Threads::AllCores).0)
                     })
@@ -796,8 +800,8 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), String> {
     let (req, scene) = match &any {
         AnyScene::Minray(file) => {
             let variant = match args.minray_variant {
-                Some(crate::chart::VariantChoice::Card) => MinrayVariant::Card,
-                Some(crate::chart::VariantChoice::Listing) => MinrayVariant::Listing,
+                Some(crate::chart::VariantChoice::Card) => minray::Variant::Card,
+                Some(crate::chart::VariantChoice::Listing) => minray::Variant::Listing,
                 None => file.variant.unwrap_or_default(),
             };
             let mut req = minray_requirements(file);
@@ -967,7 +971,7 @@ mod tests {
     #[test]
     fn the_test_renders_find_a_format_for_minray() {
         let file = scene_file::load(&scenes().join("minray.h")).unwrap();
-        let scene = ChartScene::Minray(&file, MinrayVariant::Card);
+        let scene = ChartScene::Minray(&file, minray::Variant::Card);
         let checks = check_formats(scene, 16, 2);
         assert_eq!(checks.len(), 8);
         // f64 against itself.

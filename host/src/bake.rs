@@ -10,23 +10,23 @@
 //! pub const WIDTH: u32 = 128;
 //! pub const HEIGHT: u32 = 128;
 //! pub const DEPTH: u32 = 3;
-//! pub const VARIANT: cardray::MinrayVariant = cardray::MinrayVariant::Listing;
-//! pub const SETTINGS: cardray::RenderSettings = ...;
+//! pub const VARIANT: cardray::minray::Variant = cardray::minray::Variant::Listing;
+//! pub const SETTINGS: cardray::minray::Settings = ...;
 //! pub const FOCAL_LENGTH: BakedReal = 288.68533;
-//! pub static SPHERES: [cardray::Sphere<BakedReal>; 5] = [
-//!     cardray::Sphere::from_minray([0.0, 6.0, 0.5, 1.0, 1.0, 1.0, 0.9, 0.05, 0.2, 0.85, 0.0, 1.7]),
+//! pub static SPHERES: [cardray::minray::Sphere<BakedReal>; 5] = [
+//!     cardray::minray::Sphere::from_minray([0.0, 6.0, 0.5, 1.0, 1.0, 1.0, 0.9, 0.05, 0.2, 0.85, 0.0, 1.7]),
 //!     ...
 //! ];
-//! pub static SCENE: cardray::Scene<'static, BakedReal> = cardray::Scene::new(&SPHERES, ...);
-//! pub type BakedRenderer = cardray::Renderer<'static, BakedReal>;
+//! pub static SCENE: cardray::minray::Scene<'static, BakedReal> = cardray::minray::Scene::new(&SPHERES, ...);
+//! pub type BakedRenderer = cardray::minray::Renderer<'static, BakedReal>;
 //! pub fn renderer() -> Result<BakedRenderer, cardray::SceneError> { ... }
 //! pub const REPORT: [(&str, &str); 4] = [("renderer", "minray"), ("depth", "3"), ...];
 //! ```
 //!
 //! A lecture scene (`model = "phong"`) becomes `MATERIALS`, `LIGHTS`, one `VERTICES_i` array
-//! per polygon, `OBJECTS` (transforms as [`cardray::Transform::from_parts`]), `WORLD` and
-//! the [`cardray::WorldSettings`] `SETTINGS` (see [`world`]), with the same `BakedReal`,
-//! `WIDTH`, `HEIGHT`, `DEPTH`, `BakedRenderer` (a [`cardray::WorldRenderer`]), `renderer()`
+//! per polygon, `OBJECTS` (transforms as [`cardray::geom::Transform::from_parts`]), `WORLD` and
+//! the [`cardray::whitted::Settings`] `SETTINGS` (see [`world`]), with the same `BakedReal`,
+//! `WIDTH`, `HEIGHT`, `DEPTH`, `BakedRenderer` (a [`cardray::whitted::Renderer`]), `renderer()`
 //! and `REPORT`. Firmware that calls `renderer()` and renders its rows with
 //! [`cardray::render_rows`] works for either kind without knowing which it got.
 //!
@@ -60,10 +60,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use cardray::{
-    Fast, FastMath, MinrayCamera, MinrayVariant, Q16_16, Q32_32, Real, RenderSettings, Renderer,
-    Scene, Sphere, Vec3,
-};
+use cardray::{Fast, Q16_16, Q32_32, Real, Vec3, minray, num};
 
 use crate::scene_file::{AnyScene, SceneFile, SceneFileError};
 
@@ -161,7 +158,7 @@ pub struct BakeOptions {
     /// Recursion depth.
     pub depth: u32,
     /// minray's constant set.
-    pub variant: MinrayVariant,
+    pub variant: minray::Variant,
 }
 
 impl BakeOptions {
@@ -185,7 +182,7 @@ impl BakeOptions {
         real: BakeReal,
         size: Option<u32>,
         depth: Option<u32>,
-        variant: Option<MinrayVariant>,
+        variant: Option<minray::Variant>,
     ) -> Self {
         let defaults = Self::from_file(file);
         Self {
@@ -214,7 +211,7 @@ pub struct BakeChoices {
     /// Recursion depth.
     pub depth: Option<u32>,
     /// minray scenes: the constant set.
-    pub variant: Option<MinrayVariant>,
+    pub variant: Option<minray::Variant>,
     /// Lecture scenes: where a pixel's camera rays go.
     pub sampling: Option<SamplingChoice>,
     /// Lecture scenes: rays per axis for regular and jittered sampling.
@@ -276,7 +273,7 @@ pub fn bake_scene(scene: &AnyScene, choices: &BakeChoices) -> Result<String, Str
 /// The minray scene of `file` as Rust source, with the settings of `options`.
 ///
 /// The scene converted to `options.real` and the settings are checked as
-/// [`cardray::Renderer::new`] checks them, so a baked file always renders (a number that is
+/// [`cardray::minray::Renderer::new`] checks them, so a baked file always renders (a number that is
 /// finite in `f64` but overflows `f32`, or a scene beyond Q16.16's range, is refused here
 /// with its line).
 pub fn bake(file: &SceneFile, options: &BakeOptions) -> Result<String, SceneFileError> {
@@ -356,7 +353,7 @@ impl BakeLiteral for Q32_32 {
     }
 }
 
-impl<T: BakeLiteral + FastMath> BakeLiteral for Fast<T> {
+impl<T: BakeLiteral + num::FastMath> BakeLiteral for Fast<T> {
     fn rust_type() -> String {
         format!("cardray::Fast<{}>", T::rust_type())
     }
@@ -455,18 +452,22 @@ fn bake_as<R: BakeLiteral>(
     file: &SceneFile,
     options: &BakeOptions,
 ) -> Result<String, SceneFileError> {
-    let spheres: Vec<Sphere<R>> = file.spheres.iter().map(Sphere::from_f64).collect();
+    let spheres: Vec<minray::Sphere<R>> =
+        file.spheres.iter().map(minray::Sphere::from_f64).collect();
     let ambient = Vec3::<R>::from_f64(file.ambient);
-    let settings = RenderSettings {
+    let settings = minray::Settings {
         width: options.width,
         height: options.height,
         depth: options.depth,
         variant: options.variant,
-        hit_strategy: R::DEFAULT_HIT_STRATEGY,
+        hit_strategy: cardray::minray::HitStrategy::default_for::<R>(),
     };
-    Renderer::new(&Scene::new(&spheres, ambient, file.aov_degrees), &settings)
-        .map_err(|e| file.locate(&e))?;
-    let focal = MinrayCamera::<R>::new(options.width, options.height, file.aov_degrees)
+    minray::Renderer::new(
+        &minray::Scene::new(&spheres, ambient, file.aov_degrees),
+        &settings,
+    )
+    .map_err(|e| file.locate(&e))?;
+    let focal = minray::Camera::<R>::new(options.width, options.height, file.aov_degrees)
         .map_err(|e| file.locate(&e))?
         .focal_length();
 
@@ -475,8 +476,8 @@ fn bake_as<R: BakeLiteral>(
         |n| n.to_string_lossy().into_owned(),
     );
     let variant = match options.variant {
-        MinrayVariant::Card => "Card",
-        MinrayVariant::Listing => "Listing",
+        minray::Variant::Card => "Card",
+        minray::Variant::Listing => "Listing",
     };
     let size = if options.width == options.height {
         format!(" --size {}", options.width)
@@ -488,7 +489,7 @@ fn bake_as<R: BakeLiteral>(
     write_preamble::<R>(
         &mut s,
         &format!(
-            "Scene {name} (minray) in {}, {}x{} pixels, depth {}, {} constants.",
+            "minray::Scene {name} (minray) in {}, {}x{} pixels, depth {}, {} constants.",
             R::NAME,
             options.width,
             options.height,
@@ -512,7 +513,7 @@ fn bake_as<R: BakeLiteral>(
     let _ = writeln!(s, "/// minray's constant set.");
     let _ = writeln!(
         s,
-        "pub const VARIANT: cardray::MinrayVariant = cardray::MinrayVariant::{variant};"
+        "pub const VARIANT: cardray::minray::Variant = cardray::MinrayVariant::{variant};"
     );
     let _ = writeln!(
         s,
@@ -521,14 +522,14 @@ fn bake_as<R: BakeLiteral>(
     );
     let _ = writeln!(
         s,
-        "pub const SETTINGS: cardray::RenderSettings = cardray::RenderSettings {{\n    \
+        "pub const SETTINGS: cardray::minray::Settings = cardray::minray::Settings {{\n    \
          width: WIDTH,\n    height: HEIGHT,\n    \
-         ..cardray::RenderSettings::square::<BakedReal>(WIDTH, DEPTH, VARIANT)\n}};"
+         ..cardray::minray::Settings::square::<BakedReal>(WIDTH, DEPTH, VARIANT)\n}};"
     );
     let _ = writeln!(
         s,
-        "/// The camera's focal length in pixels, as `cardray::MinrayCamera::new` computes it \
-         for\n/// this picture; `cardray::Renderer::with_focal_length` takes it, so firmware \
+        "/// The camera's focal length in pixels, as `cardray::minray::Camera::new` computes it \
+         for\n/// this picture; `cardray::minray::Renderer::with_focal_length` takes it, so firmware \
          needs no `tan`."
     );
     let _ = writeln!(
@@ -547,14 +548,14 @@ fn bake_as<R: BakeLiteral>(
     );
     let _ = writeln!(
         s,
-        "pub static SPHERES: [cardray::Sphere<BakedReal>; {}] = [",
+        "pub static SPHERES: [cardray::minray::Sphere<BakedReal>; {}] = [",
         spheres.len()
     );
     for sphere in &spheres {
         let numbers: Vec<String> = sphere.to_minray().iter().map(|v| v.literal()).collect();
         let _ = writeln!(
             s,
-            "    cardray::Sphere::from_minray([{}]),",
+            "    cardray::minray::Sphere::from_minray([{}]),",
             numbers.join(", ")
         );
     }
@@ -569,7 +570,7 @@ fn bake_as<R: BakeLiteral>(
     );
     let _ = writeln!(
         s,
-        "pub static SCENE: cardray::Scene<'static, BakedReal> = cardray::Scene::new(\n    \
+        "pub static SCENE: cardray::minray::Scene<'static, BakedReal> = cardray::minray::Scene::new(\n    \
          &SPHERES,\n    {},\n    {},\n);",
         vec_literal(ambient),
         file.aov_degrees.literal()
@@ -577,16 +578,16 @@ fn bake_as<R: BakeLiteral>(
     let _ = writeln!(s, "/// The renderer this scene is drawn with.");
     let _ = writeln!(
         s,
-        "pub type BakedRenderer = cardray::Renderer<'static, BakedReal>;"
+        "pub type BakedRenderer = cardray::minray::Renderer<'static, BakedReal>;"
     );
     let _ = writeln!(
         s,
-        "/// The scene's renderer, checked (`cardray::Renderer::with_focal_length`)."
+        "/// The scene's renderer, checked (`cardray::minray::Renderer::with_focal_length`)."
     );
     let _ = writeln!(
         s,
         "pub fn renderer() -> Result<BakedRenderer, cardray::SceneError> {{\n    \
-         cardray::Renderer::with_focal_length(&SCENE, &SETTINGS, FOCAL_LENGTH)\n}}"
+         cardray::minray::Renderer::with_focal_length(&SCENE, &SETTINGS, FOCAL_LENGTH)\n}}"
     );
     write_report(
         &mut s,
@@ -594,7 +595,12 @@ fn bake_as<R: BakeLiteral>(
             ("renderer", "minray".to_owned()),
             ("depth", options.depth.to_string()),
             ("variant", options.variant.name().to_owned()),
-            ("hit_strategy", R::DEFAULT_HIT_STRATEGY.name().to_owned()),
+            (
+                "hit_strategy",
+                cardray::minray::HitStrategy::default_for::<R>()
+                    .name()
+                    .to_owned(),
+            ),
         ],
     );
     Ok(s)
@@ -615,7 +621,10 @@ mod tests {
     fn baked_rows(source: &str) -> Vec<Vec<String>> {
         source
             .lines()
-            .filter_map(|l| l.trim().strip_prefix("cardray::Sphere::from_minray(["))
+            .filter_map(|l| {
+                l.trim()
+                    .strip_prefix("cardray::minray::Sphere::from_minray([")
+            })
             .map(|rest| {
                 rest.trim_end_matches("]),")
                     .split(", ")
@@ -637,7 +646,7 @@ mod tests {
                 width: 512,
                 height: 512,
                 depth: 3,
-                variant: MinrayVariant::Listing
+                variant: minray::Variant::Listing
             }
         );
         for real in [BakeReal::F32, BakeReal::F64] {
@@ -650,14 +659,16 @@ mod tests {
                 "[3.0, -6.0, 15.0, 1.0, 0.8, 1.0, 7.0, 0.0, 0.0, 0.0, 0.6, 1.5]",
                 "[-3.0, -3.0, 12.0, 0.8, 1.0, 1.0, 5.0, 0.0, 0.0, 0.0, 0.5, 1.5]",
             ] {
-                let line = format!("    cardray::Sphere::from_minray({row}),\n");
+                let line = format!("    cardray::minray::Sphere::from_minray({row}),\n");
                 assert!(source.contains(&line), "{real:?}: no {line} in\n{source}");
             }
             assert!(source.contains(&format!("pub type BakedReal = {};", real.name())));
-            assert!(source.contains("pub static SPHERES: [cardray::Sphere<BakedReal>; 5] = ["));
+            assert!(
+                source.contains("pub static SPHERES: [cardray::minray::Sphere<BakedReal>; 5] = [")
+            );
             assert!(source.contains("cardray::Vec3::new(0.02, 0.02, 0.02),\n    25.0,\n);"));
             assert!(source.contains("pub const DEPTH: u32 = 3;"));
-            assert!(source.contains("cardray::MinrayVariant::Listing;"));
+            assert!(source.contains("cardray::minray::Variant::Listing;"));
         }
     }
 
@@ -686,10 +697,10 @@ mod tests {
                     .unwrap();
                 line.trim_end_matches(';').to_owned()
             };
-            let want32 = MinrayCamera::<f32>::new(size, size, 25.0)
+            let want32 = minray::Camera::<f32>::new(size, size, 25.0)
                 .unwrap()
                 .focal_length();
-            let want64 = MinrayCamera::<f64>::new(size, size, 25.0)
+            let want64 = minray::Camera::<f64>::new(size, size, 25.0)
                 .unwrap()
                 .focal_length();
             assert_eq!(
@@ -724,7 +735,7 @@ mod tests {
         )
         .unwrap();
         let want64 = file.spheres[0].to_minray();
-        let want32 = Sphere::<f32>::from_f64(&file.spheres[0]).to_minray();
+        let want32 = minray::Sphere::<f32>::from_f64(&file.spheres[0]).to_minray();
         let row64 = &baked_rows(&f64_source)[0];
         let row32 = &baked_rows(&f32_source)[0];
         for i in 0..12 {
@@ -749,13 +760,13 @@ mod tests {
             BakeReal::F64,
             Some(32),
             Some(5),
-            Some(MinrayVariant::Card),
+            Some(minray::Variant::Card),
         );
         let source = bake(&file, &options).unwrap();
         assert!(source.contains("pub const WIDTH: u32 = 32;"));
         assert!(source.contains("pub const HEIGHT: u32 = 32;"));
         assert!(source.contains("pub const DEPTH: u32 = 5;"));
-        assert!(source.contains("cardray::MinrayVariant::Card;"));
+        assert!(source.contains("cardray::minray::Variant::Card;"));
         assert!(source.contains("--real f64"));
         assert_eq!(
             BakeOptions::with_overrides(&file, BakeReal::F32, None, None, None),
@@ -813,12 +824,12 @@ mod tests {
                 assert_eq!(rows.len(), 5);
                 for (sphere, row) in file.spheres.iter().zip(&rows) {
                     let want: Vec<i64> = match real {
-                        BakeReal::Q16_16 => Sphere::<Q16_16>::from_f64(sphere)
+                        BakeReal::Q16_16 => minray::Sphere::<Q16_16>::from_f64(sphere)
                             .to_minray()
                             .iter()
                             .map(|v| i64::from(v.to_bits()))
                             .collect(),
-                        _ => Sphere::<Q32_32>::from_f64(sphere)
+                        _ => minray::Sphere::<Q32_32>::from_f64(sphere)
                             .to_minray()
                             .iter()
                             .map(|v| v.to_bits())
@@ -834,12 +845,12 @@ mod tests {
                     .trim_end_matches(';');
                 let want = match real {
                     BakeReal::Q16_16 => i64::from(
-                        MinrayCamera::<Q16_16>::new(128, 128, 25.0)
+                        minray::Camera::<Q16_16>::new(128, 128, 25.0)
                             .unwrap()
                             .focal_length()
                             .to_bits(),
                     ),
-                    _ => MinrayCamera::<Q32_32>::new(128, 128, 25.0)
+                    _ => minray::Camera::<Q32_32>::new(128, 128, 25.0)
                         .unwrap()
                         .focal_length()
                         .to_bits(),
@@ -873,7 +884,7 @@ mod tests {
         let source = bake(&file, &options).unwrap();
         assert!(source.contains("pub type BakedReal = cardray::Fast<f32>;"));
         assert!(source.contains(
-            "cardray::Sphere::from_minray([cardray::Fast(0.0), cardray::Fast(6.0), cardray::Fast(0.5),"
+            "cardray::minray::Sphere::from_minray([cardray::Fast(0.0), cardray::Fast(6.0), cardray::Fast(0.5),"
         ));
         assert!(
             source.contains("(\"hit_strategy\", \"robust\"),"),

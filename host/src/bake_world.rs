@@ -1,31 +1,29 @@
-//! `cardray bake` for lecture scenes (`model = "phong"`): the [`cardray::World`] as statics.
+//! `cardray bake` for lecture scenes (`model = "phong"`): the [`cardray::whitted::World`] as statics.
 //!
 //! The scene is converted with [`WorldFile::data`], exactly as `cardray render` converts it
 //! (transforms inverted in `f64`, then every number rounded once to the format), checked
-//! with [`WorldRenderer::new`], and written as:
+//! with [`whitted::Renderer::new`], and written as:
 //!
 //! ```text
-//! pub static MATERIALS: [cardray::PhongMaterial<BakedReal>; 8] = [cardray::PhongMaterial { ... }, ...];
-//! pub static LIGHTS: [cardray::Light<BakedReal>; 2] = [cardray::Light::Point { ... }, ...];
+//! pub static MATERIALS: [cardray::whitted::Material<BakedReal>; 8] = [cardray::whitted::Material { ... }, ...];
+//! pub static LIGHTS: [cardray::whitted::Light<BakedReal>; 2] = [cardray::whitted::Light::Point { ... }, ...];
 //! pub static VERTICES_0: [cardray::Vec3<BakedReal>; 6] = [...];    // one per polygon
-//! pub static OBJECTS: [cardray::Object<'static, BakedReal>; 8] = [
-//!     cardray::Object {
+//! pub static OBJECTS: [cardray::whitted::Object<'static, BakedReal>; 8] = [
+//!     cardray::whitted::Object {
 //!         shape: cardray::shapes::Shape::Cylinder(cardray::shapes::Cylinder::new(...)),
-//!         transform: Some(cardray::Transform::from_parts(...)),
+//!         transform: Some(cardray::geom::Transform::from_parts(...)),
 //!         material: 7,
 //!     },
 //!     ...
 //! ];
-//! pub static WORLD: cardray::World<'static, BakedReal> = cardray::World::new(&OBJECTS, ...);
-//! pub const SETTINGS: cardray::WorldSettings = ...;
+//! pub static WORLD: cardray::whitted::World<'static, BakedReal> = cardray::whitted::World::new(&OBJECTS, ...);
+//! pub const SETTINGS: cardray::whitted::Settings = ...;
 //! ```
 
 use std::fmt::Write as _;
 
 use cardray::shapes::{Extent, FillRule};
-use cardray::{
-    Affine, Camera, Light, MAX_DEPTH, Sampling, Transform, Vec3, WorldRenderer, WorldSettings,
-};
+use cardray::{MAX_DEPTH, Vec3, geom, whitted};
 
 use super::{
     BakeChoices, BakeLiteral, BakeMath, BakeReal, InBakeReal, format_arguments, vec_literal,
@@ -81,7 +79,7 @@ pub struct WorldBakeOptions {
     /// Exact or fast maths.
     pub math: BakeMath,
     /// Picture size, depth, sampling and seed.
-    pub settings: WorldSettings,
+    pub settings: whitted::Settings,
 }
 
 impl WorldBakeOptions {
@@ -113,19 +111,19 @@ impl WorldBakeOptions {
 
 /// The file's sampling with the sampling kind and samples per axis chosen.
 fn sampling(
-    file: Sampling,
+    file: whitted::Sampling,
     kind: Option<SamplingChoice>,
     samples: Option<u32>,
-) -> Result<Sampling, String> {
+) -> Result<whitted::Sampling, String> {
     let file_kind = match file {
-        Sampling::Centre => SamplingChoice::Centre,
-        Sampling::Regular { .. } => SamplingChoice::Regular,
-        Sampling::Jittered { .. } => SamplingChoice::Jittered,
-        Sampling::Adaptive { .. } => SamplingChoice::Adaptive,
+        whitted::Sampling::Centre => SamplingChoice::Centre,
+        whitted::Sampling::Regular { .. } => SamplingChoice::Regular,
+        whitted::Sampling::Jittered { .. } => SamplingChoice::Jittered,
+        whitted::Sampling::Adaptive { .. } => SamplingChoice::Adaptive,
     };
     let chosen = kind.unwrap_or(file_kind);
     let file_n = match file {
-        Sampling::Regular { n } | Sampling::Jittered { n } => Some(n),
+        whitted::Sampling::Regular { n } | whitted::Sampling::Jittered { n } => Some(n),
         _ => None,
     };
     let n = samples.or(file_n).unwrap_or(DEFAULT_SAMPLES);
@@ -141,12 +139,12 @@ fn sampling(
         ));
     }
     Ok(match chosen {
-        SamplingChoice::Centre => Sampling::Centre,
-        SamplingChoice::Regular => Sampling::Regular { n },
-        SamplingChoice::Jittered => Sampling::Jittered { n },
+        SamplingChoice::Centre => whitted::Sampling::Centre,
+        SamplingChoice::Regular => whitted::Sampling::Regular { n },
+        SamplingChoice::Jittered => whitted::Sampling::Jittered { n },
         SamplingChoice::Adaptive => match file {
-            Sampling::Adaptive { .. } => file,
-            _ => Sampling::Adaptive {
+            whitted::Sampling::Adaptive { .. } => file,
+            _ => whitted::Sampling::Adaptive {
                 threshold: DEFAULT_THRESHOLD,
                 max_depth: DEFAULT_MAX_DEPTH,
             },
@@ -155,12 +153,12 @@ fn sampling(
 }
 
 /// `jittered 4x4`, for the report and the file's comment.
-fn sampling_words(s: Sampling) -> String {
+fn sampling_words(s: whitted::Sampling) -> String {
     match s {
-        Sampling::Centre => "centre".to_owned(),
-        Sampling::Regular { n } => format!("regular {n}x{n}"),
-        Sampling::Jittered { n } => format!("jittered {n}x{n}"),
-        Sampling::Adaptive {
+        whitted::Sampling::Centre => "centre".to_owned(),
+        whitted::Sampling::Regular { n } => format!("regular {n}x{n}"),
+        whitted::Sampling::Jittered { n } => format!("jittered {n}x{n}"),
+        whitted::Sampling::Adaptive {
             threshold,
             max_depth,
         } => format!("adaptive threshold {threshold} max_depth {max_depth}"),
@@ -170,11 +168,11 @@ fn sampling_words(s: Sampling) -> String {
 /// The lecture scene of `file` as Rust source, with the settings of `options`.
 ///
 /// The world converted to `options.real` is checked with these settings as
-/// [`WorldRenderer::new`] checks it (a scene beyond a fixed-point format's range, say, is
+/// [`whitted::Renderer::new`] checks it (a scene beyond a fixed-point format's range, say, is
 /// refused with the object's line), so a baked file always renders.
 pub fn bake_world(file: &WorldFile, options: &WorldBakeOptions) -> Result<String, SceneFileError> {
     if options.settings.depth > MAX_DEPTH {
-        // WorldRenderer::new refuses it too; this names the limit before any conversion.
+        // whitted::Renderer::new refuses it too; this names the limit before any conversion.
         return Err(file.locate(&cardray::SceneError::DepthTooLarge {
             depth: options.settings.depth,
             max: MAX_DEPTH,
@@ -203,7 +201,7 @@ fn world_as<R: BakeLiteral>(
 ) -> Result<String, SceneFileError> {
     let data = file.data::<R>();
     let settings = options.settings;
-    data.with_world(|world| WorldRenderer::new(world, &settings).map(|_| ()))
+    data.with_world(|world| whitted::Renderer::new(world, &settings).map(|_| ()))
         .map_err(|e| file.locate(&e))?;
 
     let name = file.path.file_name().map_or_else(
@@ -216,10 +214,10 @@ fn world_as<R: BakeLiteral>(
         String::new()
     };
     let sampling_args = match settings.sampling {
-        Sampling::Centre => " --sampling centre".to_owned(),
-        Sampling::Regular { n } => format!(" --sampling regular --samples {n}"),
-        Sampling::Jittered { n } => format!(" --sampling jittered --samples {n}"),
-        Sampling::Adaptive { .. } => " --sampling adaptive".to_owned(),
+        whitted::Sampling::Centre => " --sampling centre".to_owned(),
+        whitted::Sampling::Regular { n } => format!(" --sampling regular --samples {n}"),
+        whitted::Sampling::Jittered { n } => format!(" --sampling jittered --samples {n}"),
+        whitted::Sampling::Adaptive { .. } => " --sampling adaptive".to_owned(),
     };
     let mut s = String::new();
     write_preamble::<R>(
@@ -251,21 +249,25 @@ fn world_as<R: BakeLiteral>(
     );
     let _ = writeln!(s, "pub const DEPTH: u32 = {};", settings.depth);
     let sampling = match settings.sampling {
-        Sampling::Centre => "cardray::Sampling::Centre".to_owned(),
-        Sampling::Regular { n } => format!("cardray::Sampling::Regular {{ n: {n} }}"),
-        Sampling::Jittered { n } => format!("cardray::Sampling::Jittered {{ n: {n} }}"),
-        Sampling::Adaptive {
+        whitted::Sampling::Centre => "cardray::whitted::Sampling::Centre".to_owned(),
+        whitted::Sampling::Regular { n } => {
+            format!("cardray::whitted::Sampling::Regular {{ n: {n} }}")
+        }
+        whitted::Sampling::Jittered { n } => {
+            format!("cardray::whitted::Sampling::Jittered {{ n: {n} }}")
+        }
+        whitted::Sampling::Adaptive {
             threshold,
             max_depth,
         } => format!(
-            "cardray::Sampling::Adaptive {{ threshold: {}, max_depth: {max_depth} }}",
+            "cardray::whitted::Sampling::Adaptive {{ threshold: {}, max_depth: {max_depth} }}",
             threshold.literal()
         ),
     };
     let _ = writeln!(s, "/// Picture size, depth, sampling and seed.");
     let _ = writeln!(
         s,
-        "pub const SETTINGS: cardray::WorldSettings = cardray::WorldSettings {{\n    \
+        "pub const SETTINGS: cardray::whitted::Settings = cardray::whitted::Settings {{\n    \
          width: WIDTH,\n    height: HEIGHT,\n    depth: DEPTH,\n    sampling: {sampling},\n    \
          seed: {},\n}};",
         settings.seed
@@ -279,13 +281,13 @@ fn world_as<R: BakeLiteral>(
     let _ = writeln!(s, "{ALLOW}");
     let _ = writeln!(
         s,
-        "pub static MATERIALS: [cardray::PhongMaterial<BakedReal>; {}] = [",
+        "pub static MATERIALS: [cardray::whitted::Material<BakedReal>; {}] = [",
         data.materials.len()
     );
     for m in &data.materials {
         let _ = writeln!(
             s,
-            "    cardray::PhongMaterial {{\n        colour: {},\n        ambient: {},\n        \
+            "    cardray::whitted::Material {{\n        colour: {},\n        ambient: {},\n        \
              diffuse: {},\n        specular: {},\n        shininess: {},\n        \
              reflection: {},\n        transmission: {},\n        refractive_index: {},\n    }},",
             vec_literal(m.colour),
@@ -304,7 +306,7 @@ fn world_as<R: BakeLiteral>(
     let _ = writeln!(s, "{ALLOW}");
     let _ = writeln!(
         s,
-        "pub static LIGHTS: [cardray::Light<BakedReal>; {}] = [",
+        "pub static LIGHTS: [cardray::whitted::Light<BakedReal>; {}] = [",
         data.lights.len()
     );
     for l in &data.lights {
@@ -330,7 +332,7 @@ fn world_as<R: BakeLiteral>(
     let _ = writeln!(s, "{ALLOW}");
     let _ = writeln!(
         s,
-        "pub static OBJECTS: [cardray::Object<'static, BakedReal>; {}] = [",
+        "pub static OBJECTS: [cardray::whitted::Object<'static, BakedReal>; {}] = [",
         data.objects.len()
     );
     for o in &data.objects {
@@ -340,7 +342,7 @@ fn world_as<R: BakeLiteral>(
         };
         let _ = writeln!(
             s,
-            "    cardray::Object {{\n        shape: {},\n        transform: {transform},\n        \
+            "    cardray::whitted::Object {{\n        shape: {},\n        transform: {transform},\n        \
              material: {},\n    }},",
             shape_literal(&o.shape),
             o.material
@@ -349,12 +351,12 @@ fn world_as<R: BakeLiteral>(
     let _ = writeln!(s, "];");
 
     let camera = match data.camera {
-        Camera::Minray { aov_degrees } => format!(
-            "cardray::Camera::Minray {{ aov_degrees: {} }}",
+        whitted::Camera::Minray { aov_degrees } => format!(
+            "cardray::whitted::Camera::Minray {{ aov_degrees: {} }}",
             aov_degrees.literal()
         ),
-        Camera::LookAt(c) => format!(
-            "cardray::Camera::LookAt(cardray::LookAt {{\n        eye: {},\n        target: {},\n        \
+        whitted::Camera::LookAt(c) => format!(
+            "cardray::whitted::Camera::LookAt(cardray::whitted::LookAt {{\n        eye: {},\n        target: {},\n        \
              up: {},\n        vfov_degrees: {},\n        aperture: {},\n        \
              focus_distance: {},\n    }})",
             vec_literal(c.eye),
@@ -372,7 +374,7 @@ fn world_as<R: BakeLiteral>(
     let _ = writeln!(s, "{ALLOW}");
     let _ = writeln!(
         s,
-        "pub static WORLD: cardray::World<'static, BakedReal> = cardray::World::new(\n    \
+        "pub static WORLD: cardray::whitted::World<'static, BakedReal> = cardray::whitted::World::new(\n    \
          &OBJECTS,\n    &MATERIALS,\n    &LIGHTS,\n    {camera},\n    {},\n    {},\n);",
         vec_literal(data.ambient),
         vec_literal(data.background)
@@ -380,16 +382,16 @@ fn world_as<R: BakeLiteral>(
     let _ = writeln!(s, "/// The renderer this scene is drawn with.");
     let _ = writeln!(
         s,
-        "pub type BakedRenderer = cardray::WorldRenderer<'static, BakedReal>;"
+        "pub type BakedRenderer = cardray::whitted::Renderer<'static, BakedReal>;"
     );
     let _ = writeln!(
         s,
-        "/// The scene's renderer, checked (`cardray::WorldRenderer::new`)."
+        "/// The scene's renderer, checked (`cardray::whitted::Renderer::new`)."
     );
     let _ = writeln!(
         s,
         "pub fn renderer() -> Result<BakedRenderer, cardray::SceneError> {{\n    \
-         cardray::WorldRenderer::new(&WORLD, &SETTINGS)\n}}"
+         cardray::whitted::Renderer::new(&WORLD, &SETTINGS)\n}}"
     );
     write_report(
         &mut s,
@@ -405,37 +407,37 @@ fn world_as<R: BakeLiteral>(
     Ok(s)
 }
 
-fn light_literal<R: BakeLiteral>(l: &Light<R>) -> String {
+fn light_literal<R: BakeLiteral>(l: &whitted::Light<R>) -> String {
     match *l {
-        Light::Point { position, colour } => format!(
-            "cardray::Light::Point {{ position: {}, colour: {} }}",
+        whitted::Light::Point { position, colour } => format!(
+            "cardray::whitted::Light::Point {{ position: {}, colour: {} }}",
             vec_literal(position),
             vec_literal(colour)
         ),
-        Light::Directional { direction, colour } => format!(
-            "cardray::Light::Directional {{ direction: {}, colour: {} }}",
+        whitted::Light::Directional { direction, colour } => format!(
+            "cardray::whitted::Light::Directional {{ direction: {}, colour: {} }}",
             vec_literal(direction),
             vec_literal(colour)
         ),
-        Light::Sphere {
+        whitted::Light::Sphere {
             centre,
             radius,
             colour,
             samples,
         } => format!(
-            "cardray::Light::Sphere {{ centre: {}, radius: {}, colour: {}, samples: {samples} }}",
+            "cardray::whitted::Light::Sphere {{ centre: {}, radius: {}, colour: {}, samples: {samples} }}",
             vec_literal(centre),
             radius.literal(),
             vec_literal(colour)
         ),
-        Light::Rectangle {
+        whitted::Light::Rectangle {
             corner,
             edge_u,
             edge_v,
             colour,
             samples,
         } => format!(
-            "cardray::Light::Rectangle {{ corner: {}, edge_u: {}, edge_v: {}, colour: {}, \
+            "cardray::whitted::Light::Rectangle {{ corner: {}, edge_u: {}, edge_v: {}, colour: {}, \
              samples: {samples} }}",
             vec_literal(corner),
             vec_literal(edge_u),
@@ -512,9 +514,9 @@ fn shape_literal<R: BakeLiteral>(shape: &ShapeSpec<R>) -> String {
     }
 }
 
-fn affine_literal<R: BakeLiteral>(a: &Affine<R>) -> String {
+fn affine_literal<R: BakeLiteral>(a: &geom::Affine<R>) -> String {
     format!(
-        "cardray::Affine {{ rows: [{}, {}, {}], translation: {} }}",
+        "cardray::geom::Affine {{ rows: [{}, {}, {}], translation: {} }}",
         vec_literal(a.rows[0]),
         vec_literal(a.rows[1]),
         vec_literal(a.rows[2]),
@@ -522,10 +524,10 @@ fn affine_literal<R: BakeLiteral>(a: &Affine<R>) -> String {
     )
 }
 
-fn transform_literal<R: BakeLiteral>(t: &Transform<R>) -> String {
+fn transform_literal<R: BakeLiteral>(t: &geom::Transform<R>) -> String {
     let n = t.normal_rows();
     format!(
-        "cardray::Transform::from_parts(\n            {},\n            {},\n            [{}, {}, {}],\n        )",
+        "cardray::geom::Transform::from_parts(\n            {},\n            {},\n            [{}, {}, {}],\n        )",
         affine_literal(t.to_world()),
         affine_literal(t.to_local()),
         vec_literal(n[0]),

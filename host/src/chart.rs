@@ -23,10 +23,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
-use cardray::{
-    Fast, MinrayVariant, PixelRenderer, Q16_16, Q32_32, Real, RenderSettings, Renderer, Rgb8,
-    Sampling, Scene, Sphere, Vec3, WorldRenderer, WorldSettings,
-};
+use cardray::{Fast, PixelRenderer, Q16_16, Q32_32, Real, Rgb8, Vec3, minray, whitted};
 use clap::Args;
 
 use crate::scene_file::{self, AnyScene, SceneFile, WorldFile};
@@ -168,7 +165,7 @@ pub fn with_real<J: InReal>(format: Format, maths: Maths, job: J) -> J::Output {
 #[derive(Clone, Copy, Debug)]
 pub enum ChartScene<'a> {
     /// A minray scene and the constant set to render it with.
-    Minray(&'a SceneFile, MinrayVariant),
+    Minray(&'a SceneFile, minray::Variant),
     /// A lecture scene.
     World(&'a WorldFile),
 }
@@ -182,8 +179,8 @@ pub struct Config {
     pub maths: Maths,
     /// Recursion depth.
     pub depth: u32,
-    /// Camera rays per pixel (minray scenes: always [`Sampling::Centre`]).
-    pub sampling: Sampling,
+    /// Camera rays per pixel (minray scenes: always [`whitted::Sampling::Centre`]).
+    pub sampling: whitted::Sampling,
     /// Whether this is the reference the others are compared with.
     pub reference: bool,
 }
@@ -205,12 +202,12 @@ impl Config {
 }
 
 /// `1`, `2x2j`, `4x4r`, `adaptive`: samples as a short word.
-pub fn sampling_name(s: Sampling) -> String {
+pub fn sampling_name(s: whitted::Sampling) -> String {
     match s {
-        Sampling::Centre => "1".to_owned(),
-        Sampling::Regular { n } => format!("{n}x{n}r"),
-        Sampling::Jittered { n } => format!("{n}x{n}"),
-        Sampling::Adaptive { threshold, .. } => format!("adaptive {threshold}"),
+        whitted::Sampling::Centre => "1".to_owned(),
+        whitted::Sampling::Regular { n } => format!("{n}x{n}r"),
+        whitted::Sampling::Jittered { n } => format!("{n}x{n}"),
+        whitted::Sampling::Adaptive { threshold, .. } => format!("adaptive {threshold}"),
     }
 }
 
@@ -281,20 +278,23 @@ impl InReal for RenderJob<'_> {
     fn call<R: Real + Sync>(self) -> Self::Output {
         match self.scene {
             ChartScene::Minray(file, variant) => {
-                let spheres: Vec<Sphere<R>> = file.spheres.iter().map(Sphere::from_f64).collect();
-                let scene = Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
-                let settings = RenderSettings {
+                let spheres: Vec<minray::Sphere<R>> =
+                    file.spheres.iter().map(minray::Sphere::from_f64).collect();
+                let scene =
+                    minray::Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
+                let settings = minray::Settings {
                     width: self.width,
                     height: self.height,
                     depth: self.config.depth,
                     variant,
-                    hit_strategy: R::DEFAULT_HIT_STRATEGY,
+                    hit_strategy: cardray::minray::HitStrategy::default_for::<R>(),
                 };
-                let renderer = Renderer::new(&scene, &settings).map_err(|e| e.to_string())?;
+                let renderer =
+                    minray::Renderer::new(&scene, &settings).map_err(|e| e.to_string())?;
                 Ok(time_renders(&renderer, self.repeats))
             }
             ChartScene::World(file) => {
-                let settings = WorldSettings {
+                let settings = whitted::Settings {
                     width: self.width,
                     height: self.height,
                     depth: self.config.depth,
@@ -302,7 +302,7 @@ impl InReal for RenderJob<'_> {
                     seed: file.settings.seed,
                 };
                 file.data::<R>().with_world(|world| {
-                    let renderer = WorldRenderer::new(world, &settings)
+                    let renderer = whitted::Renderer::new(world, &settings)
                         .map_err(|e| file.locate(&e).message)?;
                     Ok(time_renders(&renderer, self.repeats))
                 })
@@ -548,7 +548,7 @@ pub const CSV_COLUMNS: [&str; 22] = [
 
 /// The CSV: a header line of [`CSV_COLUMNS`] and one line per row. Missing figures are
 /// empty fields; an infinite PSNR (identical pictures) is `inf`.
-pub fn csv(scene: &str, variant: Option<MinrayVariant>, repeats: u32, rows: &[Row]) -> String {
+pub fn csv(scene: &str, variant: Option<minray::Variant>, repeats: u32, rows: &[Row]) -> String {
     let mut out = CSV_COLUMNS.join(",");
     out.push('\n');
     let opt =
@@ -631,7 +631,7 @@ pub fn configurations(scene: ChartScene<'_>) -> Vec<Config> {
                 format: Format::F64,
                 maths: Maths::Exact,
                 depth: file.depth,
-                sampling: Sampling::Centre,
+                sampling: whitted::Sampling::Centre,
                 reference: true,
             });
             for &format in &formats {
@@ -644,7 +644,7 @@ pub fn configurations(scene: ChartScene<'_>) -> Vec<Config> {
                             format,
                             maths,
                             depth,
-                            sampling: Sampling::Centre,
+                            sampling: whitted::Sampling::Centre,
                             reference: false,
                         });
                     }
@@ -657,7 +657,7 @@ pub fn configurations(scene: ChartScene<'_>) -> Vec<Config> {
                 format: Format::F64,
                 maths: Maths::Exact,
                 depth,
-                sampling: Sampling::Jittered {
+                sampling: whitted::Sampling::Jittered {
                     n: REFERENCE_SAMPLES,
                 },
                 reference: true,
@@ -665,9 +665,9 @@ pub fn configurations(scene: ChartScene<'_>) -> Vec<Config> {
             for &format in &formats {
                 for maths in [Maths::Exact, Maths::Fast] {
                     for sampling in [
-                        Sampling::Centre,
-                        Sampling::Jittered { n: 2 },
-                        Sampling::Jittered { n: 4 },
+                        whitted::Sampling::Centre,
+                        whitted::Sampling::Jittered { n: 2 },
+                        whitted::Sampling::Jittered { n: 4 },
                     ] {
                         configs.push(Config {
                             format,
@@ -777,10 +777,10 @@ impl Firmware {
             }
             None => {
                 let (sampling, samples) = match config.sampling {
-                    Sampling::Centre => ("centre", None),
-                    Sampling::Regular { n } => ("regular", Some(n)),
-                    Sampling::Jittered { n } => ("jittered", Some(n)),
-                    Sampling::Adaptive { .. } => ("adaptive", None),
+                    whitted::Sampling::Centre => ("centre", None),
+                    whitted::Sampling::Regular { n } => ("regular", Some(n)),
+                    whitted::Sampling::Jittered { n } => ("jittered", Some(n)),
+                    whitted::Sampling::Adaptive { .. } => ("adaptive", None),
                 };
                 command.env("SAMPLING", sampling);
                 if let Some(n) = samples {
@@ -825,7 +825,7 @@ struct FirmwareRun<'a> {
     size: (u32, u32),
     config: &'a Config,
     /// The constant set, for minray scenes (`None`: a lecture scene).
-    variant: Option<MinrayVariant>,
+    variant: Option<minray::Variant>,
 }
 
 /// Writes `bytes` to a temporary file beside `path` and renames it into place, so a failed
@@ -878,8 +878,8 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
     let (scene, variant) = match &any {
         AnyScene::Minray(file) => {
             let variant = match args.minray_variant {
-                Some(VariantChoice::Card) => MinrayVariant::Card,
-                Some(VariantChoice::Listing) => MinrayVariant::Listing,
+                Some(VariantChoice::Card) => minray::Variant::Card,
+                Some(VariantChoice::Listing) => minray::Variant::Listing,
                 None => file.variant.unwrap_or_default(),
             };
             (ChartScene::Minray(file, variant), Some(variant))
@@ -1406,7 +1406,7 @@ mod tests {
                 format: Format::F64,
                 maths: Maths::Exact,
                 depth: 3,
-                sampling: Sampling::Centre,
+                sampling: whitted::Sampling::Centre,
                 reference: true,
             },
             width: 2,
@@ -1417,7 +1417,7 @@ mod tests {
             pareto: [true, false, false],
             note: String::new(),
         };
-        let text = csv("s.h", Some(MinrayVariant::Listing), 3, &[row]);
+        let text = csv("s.h", Some(minray::Variant::Listing), 3, &[row]);
         let line = text.lines().nth(1).unwrap();
         assert!(line.contains(",inf,"), "{line}");
     }
@@ -1463,7 +1463,7 @@ mod tests {
                 format: Format::F32,
                 maths: Maths::Exact,
                 depth: 3,
-                sampling: Sampling::Centre,
+                sampling: whitted::Sampling::Centre,
                 reference: false,
             },
             width: 1,
@@ -1500,14 +1500,14 @@ mod tests {
     fn csv_has_the_documented_columns_in_every_line() {
         let text = csv(
             "minray.h",
-            Some(MinrayVariant::Card),
+            Some(minray::Variant::Card),
             5,
             &[Row {
                 config: Config {
                     format: Format::Q16_16,
                     maths: Maths::Fast,
                     depth: 2,
-                    sampling: Sampling::Centre,
+                    sampling: whitted::Sampling::Centre,
                     reference: false,
                 },
                 width: 8,
@@ -1562,7 +1562,7 @@ mod tests {
     #[test]
     fn configurations_cover_formats_maths_and_depths_with_the_reference_first() {
         let file = minray_file();
-        let configs = configurations(ChartScene::Minray(&file, MinrayVariant::Listing));
+        let configs = configurations(ChartScene::Minray(&file, minray::Variant::Listing));
         assert!(configs[0].reference && configs[0].format == Format::F64);
         assert_eq!(configs.iter().filter(|c| c.reference).count(), 1);
         // 4 formats x 2 maths x depths {2, 3, 5}, the reference being one of them.
@@ -1577,7 +1577,7 @@ mod tests {
     #[test]
     fn a_small_minray_chart_renders_and_its_reference_is_exact() {
         let file = minray_file();
-        let scene = ChartScene::Minray(&file, MinrayVariant::Card);
+        let scene = ChartScene::Minray(&file, minray::Variant::Card);
         let configs = configurations(scene);
         let size = picture_size(scene, 12);
         assert_eq!(size, (12, 12));
@@ -1621,7 +1621,7 @@ mod tests {
                     format,
                     maths: Maths::Exact,
                     depth: 3,
-                    sampling: Sampling::Centre,
+                    sampling: whitted::Sampling::Centre,
                     reference: format == Format::F64,
                 },
                 width: 4,

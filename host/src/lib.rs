@@ -19,3 +19,4 @@ pub mod chart;
 pub mod output;
 pub mod parallel;
 pub mod scene_file;
+pub mod shape_kinds;

@@ -4,10 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
-use cardray::{
-    HitStrategy, MAX_DEPTH, MAX_SIDE, MinrayVariant, Real, RenderError, RenderSettings, Renderer,
-    Scene, SceneError, Sphere,
-};
+use cardray::{MAX_DEPTH, MAX_SIDE, Real, RenderError, SceneError, minray};
 use cardray_host::analyze;
 use cardray_host::output::{AtomicPicture, PictureFormat};
 use cardray_host::parallel::{self, Threads};
@@ -67,7 +64,7 @@ struct BakeArgs {
     sampling: Option<SamplingArg>,
     /// Lecture scenes: rays per axis for regular and jittered sampling.
     #[arg(long, value_name = "N",
-          value_parser = clap::value_parser!(u32).range(1..=i64::from(cardray::MAX_SAMPLES_PER_AXIS)))]
+          value_parser = clap::value_parser!(u32).range(1..=i64::from(cardray::whitted::MAX_SAMPLES_PER_AXIS)))]
     samples: Option<u32>,
     /// Lecture scenes: the random seed of jitter, lens and area-light samples.
     #[arg(long, value_name = "S")]
@@ -117,7 +114,7 @@ struct RenderArgs {
     sampling: Option<SamplingArg>,
     /// Lecture scenes: rays per axis for regular and jittered sampling (N x N a pixel).
     #[arg(long, value_name = "N",
-          value_parser = clap::value_parser!(u32).range(1..=i64::from(cardray::MAX_SAMPLES_PER_AXIS)))]
+          value_parser = clap::value_parser!(u32).range(1..=i64::from(cardray::whitted::MAX_SAMPLES_PER_AXIS)))]
     samples: Option<u32>,
     /// Lecture scenes: adaptive sampling's threshold (largest channel difference, 0 to 1,
     /// between corners left undivided).
@@ -237,8 +234,8 @@ fn bake_command(args: &BakeArgs) -> Result<(), String> {
         height: None,
         depth: args.depth,
         variant: args.minray_variant.map(|v| match v {
-            VariantArg::Card => MinrayVariant::Card,
-            VariantArg::Listing => MinrayVariant::Listing,
+            VariantArg::Card => minray::Variant::Card,
+            VariantArg::Listing => minray::Variant::Listing,
         }),
         sampling: args.sampling.map(|s| match s {
             SamplingArg::Centre => SamplingChoice::Centre,
@@ -276,13 +273,13 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
         _ => (file.width, file.height),
     };
     let variant = match args.minray_variant {
-        Some(VariantArg::Card) => MinrayVariant::Card,
-        Some(VariantArg::Listing) => MinrayVariant::Listing,
+        Some(VariantArg::Card) => minray::Variant::Card,
+        Some(VariantArg::Listing) => minray::Variant::Listing,
         None => file.variant.unwrap_or_default(),
     };
     let strategy = args.hit_strategy.map(|s| match s {
-        StrategyArg::Original => HitStrategy::Original,
-        StrategyArg::Robust => HitStrategy::Robust,
+        StrategyArg::Original => minray::HitStrategy::Original,
+        StrategyArg::Robust => minray::HitStrategy::Robust,
     });
     let depth = args.depth.unwrap_or(file.depth);
     let started = Instant::now();
@@ -301,7 +298,7 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
     let (chosen, real) = with_real!(args.real, args.math, run_minray(&job, strategy));
     let chosen = chosen?;
     // f64's default arithmetic is the original's, for byte identity; far away it acnes.
-    let far = (strategy.is_none() && chosen == HitStrategy::Original)
+    let far = (strategy.is_none() && chosen == minray::HitStrategy::Original)
         .then(|| analyze::original_arithmetic_acne_reach(&file))
         .flatten();
     if let Some(reach) = far {
@@ -327,8 +324,8 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
 
 fn run_minray<R: Real + Sync>(
     job: &Job<'_>,
-    strategy: Option<HitStrategy>,
-) -> Result<HitStrategy, String> {
+    strategy: Option<minray::HitStrategy>,
+) -> Result<minray::HitStrategy, String> {
     job.run::<R>(strategy)
 }
 
@@ -340,26 +337,34 @@ struct Job<'a> {
     width: u32,
     height: u32,
     depth: u32,
-    variant: MinrayVariant,
+    variant: minray::Variant,
     threads: Threads,
 }
 
 impl Job<'_> {
-    fn run<R: Real + Sync>(&self, strategy: Option<HitStrategy>) -> Result<HitStrategy, String> {
-        let spheres: Vec<Sphere<R>> = self.file.spheres.iter().map(Sphere::from_f64).collect();
-        let scene = Scene::new(
+    fn run<R: Real + Sync>(
+        &self,
+        strategy: Option<minray::HitStrategy>,
+    ) -> Result<minray::HitStrategy, String> {
+        let spheres: Vec<minray::Sphere<R>> = self
+            .file
+            .spheres
+            .iter()
+            .map(minray::Sphere::from_f64)
+            .collect();
+        let scene = minray::Scene::new(
             &spheres,
             cardray::Vec3::from_f64(self.file.ambient),
             self.file.aov_degrees,
         );
-        let settings = RenderSettings {
+        let settings = minray::Settings {
             width: self.width,
             height: self.height,
             depth: self.depth,
             variant: self.variant,
-            hit_strategy: strategy.unwrap_or(R::DEFAULT_HIT_STRATEGY),
+            hit_strategy: strategy.unwrap_or(cardray::minray::HitStrategy::default_for::<R>()),
         };
-        let renderer = Renderer::new(&scene, &settings).map_err(|e| self.describe(&e))?;
+        let renderer = minray::Renderer::new(&scene, &settings).map_err(|e| self.describe(&e))?;
         let mut picture = AtomicPicture::create(self.output, self.format, self.width, self.height)
             .map_err(|e| e.to_string())?;
         parallel::render(&renderer, self.threads, picture.sink()).map_err(|e| match e {

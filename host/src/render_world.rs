@@ -1,10 +1,10 @@
 //! `cardray render` for lecture scenes (`model = "phong"`): settings from the file and the
-//! command line, a [`WorldRenderer`] in the chosen number format, rows on every core.
+//! command line, a [`whitted::Renderer`] in the chosen number format, rows on every core.
 
 use std::path::Path;
 use std::time::Instant;
 
-use cardray::{Real, RenderError, RenderStats, Sampling, SceneError, WorldRenderer, WorldSettings};
+use cardray::{Real, RenderError, RenderStats, SceneError, whitted};
 use cardray_host::output::{AtomicPicture, PictureFormat};
 use cardray_host::parallel::{self, Threads};
 use cardray_host::scene_file::{DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, WorldFile};
@@ -77,7 +77,7 @@ pub(crate) fn refuse_lecture_options(args: &RenderArgs) -> Result<(), String> {
 }
 
 /// The file's settings with the command line's overrides.
-fn settings(args: &RenderArgs, file: &WorldFile) -> Result<WorldSettings, String> {
+fn settings(args: &RenderArgs, file: &WorldFile) -> Result<whitted::Settings, String> {
     let mut s = file.settings;
     match (args.size, args.width, args.height) {
         (Some(n), _, _) => (s.width, s.height) = (n, n),
@@ -95,12 +95,12 @@ fn settings(args: &RenderArgs, file: &WorldFile) -> Result<WorldSettings, String
 }
 
 /// The file's sampling with `--sampling`, `--samples` and `--threshold` applied.
-fn sampling(args: &RenderArgs, file: Sampling) -> Result<Sampling, String> {
+fn sampling(args: &RenderArgs, file: whitted::Sampling) -> Result<whitted::Sampling, String> {
     let kind = args.sampling.unwrap_or(match file {
-        Sampling::Centre => SamplingArg::Centre,
-        Sampling::Regular { .. } => SamplingArg::Regular,
-        Sampling::Jittered { .. } => SamplingArg::Jittered,
-        Sampling::Adaptive { .. } => SamplingArg::Adaptive,
+        whitted::Sampling::Centre => SamplingArg::Centre,
+        whitted::Sampling::Regular { .. } => SamplingArg::Regular,
+        whitted::Sampling::Jittered { .. } => SamplingArg::Jittered,
+        whitted::Sampling::Adaptive { .. } => SamplingArg::Adaptive,
     });
     let name = match kind {
         SamplingArg::Centre => "centre",
@@ -119,7 +119,7 @@ fn sampling(args: &RenderArgs, file: Sampling) -> Result<Sampling, String> {
         ))
     };
     let file_n = match file {
-        Sampling::Regular { n } | Sampling::Jittered { n } => Some(n),
+        whitted::Sampling::Regular { n } | whitted::Sampling::Jittered { n } => Some(n),
         _ => None,
     };
     Ok(match kind {
@@ -130,7 +130,7 @@ fn sampling(args: &RenderArgs, file: Sampling) -> Result<Sampling, String> {
             if args.threshold.is_some() {
                 return refuse("--threshold", "adaptive");
             }
-            Sampling::Centre
+            whitted::Sampling::Centre
         }
         SamplingArg::Regular | SamplingArg::Jittered => {
             if args.threshold.is_some() {
@@ -138,9 +138,9 @@ fn sampling(args: &RenderArgs, file: Sampling) -> Result<Sampling, String> {
             }
             let n = args.samples.or(file_n).unwrap_or(DEFAULT_SAMPLES);
             if kind == SamplingArg::Regular {
-                Sampling::Regular { n }
+                whitted::Sampling::Regular { n }
             } else {
-                Sampling::Jittered { n }
+                whitted::Sampling::Jittered { n }
             }
         }
         SamplingArg::Adaptive => {
@@ -148,13 +148,13 @@ fn sampling(args: &RenderArgs, file: Sampling) -> Result<Sampling, String> {
                 return refuse("--samples", "regular and jittered");
             }
             let (threshold, max_depth) = match file {
-                Sampling::Adaptive {
+                whitted::Sampling::Adaptive {
                     threshold,
                     max_depth,
                 } => (threshold, max_depth),
                 _ => (DEFAULT_THRESHOLD, DEFAULT_MAX_DEPTH),
             };
-            Sampling::Adaptive {
+            whitted::Sampling::Adaptive {
                 threshold: args.threshold.unwrap_or(threshold),
                 max_depth,
             }
@@ -163,12 +163,12 @@ fn sampling(args: &RenderArgs, file: Sampling) -> Result<Sampling, String> {
 }
 
 /// `jittered 4x4`, for the summary line.
-fn describe_sampling(s: Sampling) -> String {
+fn describe_sampling(s: whitted::Sampling) -> String {
     match s {
-        Sampling::Centre => "centre sampling".to_owned(),
-        Sampling::Regular { n } => format!("regular {n}x{n}"),
-        Sampling::Jittered { n } => format!("jittered {n}x{n}"),
-        Sampling::Adaptive {
+        whitted::Sampling::Centre => "centre sampling".to_owned(),
+        whitted::Sampling::Regular { n } => format!("regular {n}x{n}"),
+        whitted::Sampling::Jittered { n } => format!("jittered {n}x{n}"),
+        whitted::Sampling::Adaptive {
             threshold,
             max_depth,
         } => format!("adaptive, threshold {threshold}, at most {max_depth} splits"),
@@ -180,7 +180,7 @@ struct Job<'a> {
     file: &'a WorldFile,
     output: &'a Path,
     format: PictureFormat,
-    settings: WorldSettings,
+    settings: whitted::Settings,
     threads: Threads,
 }
 
@@ -193,7 +193,7 @@ impl Job<'_> {
         let data = self.file.data::<R>();
         data.with_world(|world| {
             let renderer =
-                WorldRenderer::new(world, &self.settings).map_err(|e| self.describe(&e))?;
+                whitted::Renderer::new(world, &self.settings).map_err(|e| self.describe(&e))?;
             let s = &self.settings;
             let mut picture = AtomicPicture::create(self.output, self.format, s.width, s.height)
                 .map_err(|e| e.to_string())?;

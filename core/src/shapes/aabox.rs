@@ -2,6 +2,7 @@
 
 use super::SurfaceHit;
 use super::quadratic::finite_hit;
+use crate::geom::Aabb;
 use crate::{Ray, Real, Vec3};
 
 /// An axis-aligned box: the intersection of three slabs `min.i <= X.i <= max.i`.
@@ -126,6 +127,10 @@ impl<R: Real> AaBox<R> {
             return None;
         };
         finite_hit(t, face.normal())
+    }
+    /// The box itself.
+    pub fn bounds(&self) -> Option<Aabb<R>> {
+        Some(Aabb::new(self.min, self.max))
     }
 
     /// Checks that both corners are finite and `min <= max` in every component (a flat box

@@ -6,6 +6,7 @@ use super::quadratic::{
     Nearest, Part, Span, cap_normal, finite_hit, normalised, roots_with_discriminant, slab_span,
 };
 use super::{Extent, SurfaceHit};
+use crate::geom::Aabb;
 use crate::{Ray, Real, Vec3};
 
 /// The lecture's infinite double cone, or a capped piece of it.
@@ -133,6 +134,16 @@ impl<R: Real> Cone<R> {
     /// underflow sooner). `None` at the apex, where the surface has no normal.
     pub fn unit_normal_at(&self, point: Vec3<R>) -> Option<Vec3<R>> {
         normalised(Vec3::new(point.x, point.y, -point.z))
+    }
+    /// The box around a capped cone (its radius at height `z` is `|z|`); `None` for an
+    /// infinite one.
+    pub fn bounds(&self) -> Option<Aabb<R>> {
+        let Extent::Capped { z_min, z_max } = self.extent else {
+            return None;
+        };
+        let (lo, hi) = (z_min.abs(), z_max.abs());
+        let r = if hi > lo { hi } else { lo };
+        Some(Aabb::new(Vec3::new(-r, -r, z_min), Vec3::new(r, r, z_max)))
     }
 
     /// Checks a capped cone's cuts: finite, `z_min < z_max`.

@@ -5,6 +5,7 @@ use super::quadratic::{
     Nearest, Part, Span, cap_normal, finite_hit, normalised, roots_with_discriminant, slab_span,
 };
 use super::{Extent, SurfaceHit};
+use crate::geom::Aabb;
 use crate::{Ray, Real, Vec3};
 
 /// A cylinder of radius `radius` about the z axis.
@@ -97,6 +98,14 @@ impl<R: Real> Cylinder<R> {
             R::ZERO,
             R::ZERO,
         ))
+    }
+    /// The box around a capped cylinder; `None` for an infinite one.
+    pub fn bounds(&self) -> Option<Aabb<R>> {
+        let Extent::Capped { z_min, z_max } = self.extent else {
+            return None;
+        };
+        let r = self.radius.abs();
+        Some(Aabb::new(Vec3::new(-r, -r, z_min), Vec3::new(r, r, z_max)))
     }
 
     /// Checks that the radius is finite and positive and the cuts finite with

@@ -79,6 +79,7 @@ pub use sphere::Sphere;
 #[cfg(feature = "shape-triangle")]
 pub use triangle::Triangle;
 
+use crate::geom::Aabb;
 use crate::{Ray, Real, Vec3};
 
 /// Where a ray meets a surface.
@@ -179,6 +180,27 @@ impl<R: Real> Shape<'_, R> {
             #[cfg(feature = "shape-polygon")]
             Self::Polygon(s) => s.hits(ray, t_min, t_max),
             _ => self.intersect(ray, t_min, t_max).is_some(),
+        }
+    }
+
+    /// A box around the shape in its own coordinates; `None` for the unbounded ones
+    /// (planes, infinite cylinders and cones).
+    pub fn bounds(&self) -> Option<Aabb<R>> {
+        match self {
+            Self::Sphere(s) => s.bounds(),
+            Self::Plane(s) => s.bounds(),
+            #[cfg(feature = "shape-cylinder")]
+            Self::Cylinder(s) => s.bounds(),
+            #[cfg(feature = "shape-cone")]
+            Self::Cone(s) => s.bounds(),
+            #[cfg(feature = "shape-box")]
+            Self::AaBox(s) => s.bounds(),
+            #[cfg(feature = "shape-triangle")]
+            Self::Triangle(s) => s.bounds(),
+            #[cfg(feature = "shape-polygon")]
+            Self::Polygon(s) => s.bounds(),
+            #[cfg(not(feature = "shape-polygon"))]
+            Self::_Borrowed(_, never) => match *never {},
         }
     }
 

@@ -2,6 +2,7 @@
 
 use super::SurfaceHit;
 use super::quadratic::{finite_hit, normalised};
+use crate::geom::Aabb;
 use crate::{Ray, Real, Vec3};
 
 /// An infinite plane through `point` with normal `normal` (any non-zero length).
@@ -54,6 +55,10 @@ impl<R: Real> Plane<R> {
             return None;
         }
         finite_hit(t, normalised(n)?)
+    }
+    /// A plane has no bounds.
+    pub fn bounds(&self) -> Option<Aabb<R>> {
+        None
     }
 
     /// Checks that the point is finite and the normal finite and not zero.

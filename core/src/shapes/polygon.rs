@@ -3,6 +3,7 @@
 use core::cmp::Ordering;
 
 use super::SurfaceHit;
+use crate::geom::Aabb;
 use crate::{Ray, Real, Vec3};
 
 /// How a [`Polygon`] decides which points are inside.
@@ -236,6 +237,10 @@ impl<R: Real> Polygon<'_, R> {
     /// on the boundary follow the rule described on [`Polygon`].
     pub fn winding_number(&self, p: Vec3<R>) -> i32 {
         self.winding_in(Projection::along(self.newell_normal()), p)
+    }
+    /// The box of the vertices.
+    pub fn bounds(&self) -> Option<Aabb<R>> {
+        Aabb::from_points(self.vertices)
     }
 
     /// Checks the numbers; the reason names the problem.

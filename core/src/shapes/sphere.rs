@@ -3,6 +3,7 @@
 
 use super::SurfaceHit;
 use super::quadratic::{Nearest, finite_hit, normalised, roots_with_discriminant};
+use crate::geom::Aabb;
 use crate::{Ray, Real, Vec3};
 
 /// A sphere (a shape only; minray's [`crate::Sphere`] carries a material as well).
@@ -104,6 +105,12 @@ impl<R: Real> Sphere<R> {
     /// itself (no direction) it returns `+z`, so it never yields NaN.
     pub fn unit_normal_at(&self, point: Vec3<R>) -> Vec3<R> {
         normalised(point - self.centre).unwrap_or(Vec3::new(R::ZERO, R::ZERO, R::ONE))
+    }
+    /// The box from `centre - r` to `centre + r`.
+    pub fn bounds(&self) -> Option<Aabb<R>> {
+        let r = self.radius.abs();
+        let r = Vec3::new(r, r, r);
+        Some(Aabb::new(self.centre - r, self.centre + r))
     }
 
     /// Checks that the centre is finite and the radius finite and positive.

@@ -3,6 +3,7 @@
 use core::cmp::Ordering;
 
 use super::SurfaceHit;
+use crate::geom::Aabb;
 use crate::{Ray, Real, Vec3};
 
 /// A triangle `A, B, C`, with optional vertex normals for smooth shading.
@@ -131,6 +132,10 @@ impl<R: Real> Triangle<R> {
         let tb = n.dot((a - c).cross(p - c)) / area2;
         let tc = n.dot((b - a).cross(p - a)) / area2;
         (ta.is_finite() && tb.is_finite() && tc.is_finite()).then_some([ta, tb, tc])
+    }
+    /// The box of the three vertices.
+    pub fn bounds(&self) -> Option<Aabb<R>> {
+        Aabb::from_points(&self.vertices)
     }
 
     /// Checks the numbers: finite vertices enclosing a non-zero area, and finite, non-zero

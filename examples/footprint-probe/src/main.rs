@@ -1,4 +1,4 @@
-//! A bare-metal program whose code is the lecture renderer (`WorldRenderer<f32>`) and
+//! A bare-metal program whose code is the lecture renderer (`whitted::Renderer<f32>`) and
 //! nothing else, for measuring flash per primitive feature.
 //!
 //! The world it renders is hidden behind [`core::hint::black_box`], so the optimiser cannot
@@ -13,25 +13,22 @@
 use core::hint::black_box;
 
 use cardray::shapes::{Plane, Shape, Sphere};
-use cardray::{
-    Camera, Light, LookAt, Object, PhongMaterial, Rgb8, ScanlineSink, Vec3, World, WorldRenderer,
-    WorldSettings,
-};
+use cardray::{whitted, Rgb8, ScanlineSink, Vec3};
 
-static MATERIALS: [PhongMaterial<f32>; 1] = [PhongMaterial::matte(Vec3::new(0.8, 0.8, 0.8))];
-static OBJECTS: [Object<'static, f32>; 2] = [
-    Object::new(Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.0, 1.0), 1.0)), 0),
-    Object::new(Shape::Plane(Plane::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0))), 0),
+static MATERIALS: [whitted::Material<f32>; 1] = [whitted::Material::matte(Vec3::new(0.8, 0.8, 0.8))];
+static OBJECTS: [whitted::Object<'static, f32>; 2] = [
+    whitted::Object::new(Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.0, 1.0), 1.0)), 0),
+    whitted::Object::new(Shape::Plane(Plane::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0))), 0),
 ];
-static LIGHTS: [Light<f32>; 1] = [Light::Point {
+static LIGHTS: [whitted::Light<f32>; 1] = [whitted::Light::Point {
     position: Vec3::new(3.0, -3.0, 6.0),
     colour: Vec3::new(1.0, 1.0, 1.0),
 }];
-static WORLD: World<'static, f32> = World::new(
+static WORLD: whitted::World<'static, f32> = whitted::World::new(
     &OBJECTS,
     &MATERIALS,
     &LIGHTS,
-    Camera::LookAt(LookAt::pinhole(
+    whitted::Camera::LookAt(whitted::LookAt::pinhole(
         Vec3::new(0.0, -6.0, 2.0),
         Vec3::new(0.0, 0.0, 1.0),
         Vec3::new(0.0, 0.0, 1.0),
@@ -55,9 +52,9 @@ impl ScanlineSink for Discard {
 /// The entry point the linker looks for.
 #[unsafe(no_mangle)]
 pub extern "C" fn _start() -> ! {
-    let world: &World<'static, f32> = black_box(&WORLD);
-    let settings = black_box(WorldSettings::new(32, 32));
-    if let Ok(renderer) = WorldRenderer::new(world, &settings) {
+    let world: &whitted::World<'static, f32> = black_box(&WORLD);
+    let settings = black_box(whitted::Settings::new(32, 32));
+    if let Ok(renderer) = whitted::Renderer::new(world, &settings) {
         let mut row = [Rgb8::new(0, 0, 0); 32];
         let _ = black_box(renderer.render(&mut row, &mut Discard));
     }

@@ -1,5 +1,5 @@
 //! What every lecture example shares: a picture in memory, panels with captions, saving it
-//! as `target/lecture/NAME.png`, rendering a `World` into it, and a pinhole camera for the
+//! as `target/lecture/NAME.png`, rendering a `whitted::World` into it, and a pinhole camera for the
 //! examples that look at geometry directly (the core's own camera rays are private).
 //!
 //! Nothing here is ray tracing; the mathematics is in each example and in `core/`.
@@ -9,9 +9,7 @@ use std::error::Error;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use cardray::{
-    FnSink, Ray, Real, RenderStats, Rgb8, ScanlineSink, Vec3, World, WorldRenderer, WorldSettings,
-};
+use cardray::{FnSink, Ray, Real, RenderStats, Rgb8, ScanlineSink, Vec3, whitted};
 use cardray_host::output::{AtomicPicture, PictureFormat};
 
 /// What the examples' `main` returns.
@@ -256,11 +254,14 @@ pub(crate) struct Rendered {
     pub(crate) time: Duration,
 }
 
-/// Renders `world` with `settings` through the core's [`WorldRenderer::render`], one row
+/// Renders `world` with `settings` through the core's [`whitted::Renderer::render`], one row
 /// at a time, into a [`Canvas`].
-pub(crate) fn render_world(world: &World<'_, f64>, settings: &WorldSettings) -> Res<Rendered> {
+pub(crate) fn render_world(
+    world: &whitted::World<'_, f64>,
+    settings: &whitted::Settings,
+) -> Res<Rendered> {
     let start = Instant::now();
-    let renderer = WorldRenderer::new(world, settings)?;
+    let renderer = whitted::Renderer::new(world, settings)?;
     let mut canvas = Canvas::new(settings.width, settings.height, Rgb8::default());
     let mut row = vec![Rgb8::default(); settings.width as usize];
     let stats = renderer.render(

@@ -16,7 +16,7 @@
 
 use std::path::Path;
 
-use cardray::{MAX_DEPTH, MAX_SIDE, Sphere, Vec3};
+use cardray::{MAX_DEPTH, MAX_SIDE, Vec3, minray};
 
 use super::{Format, Lines, SceneFile, SceneFileError, SphereLines};
 
@@ -664,7 +664,7 @@ impl Found {
         let mut sphere_lines = Vec::with_capacity(count);
         for chunk in numbers.chunks_exact(12) {
             let values: [f64; 12] = std::array::from_fn(|i| chunk[i].value);
-            spheres.push(Sphere::from_minray(values));
+            spheres.push(minray::Sphere::from_minray(values));
             sphere_lines.push(SphereLines {
                 start: Some(chunk[0].line),
                 fields: std::array::from_fn(|i| Some(chunk[i].line)),
@@ -730,7 +730,7 @@ mod tests {
             "0., 6., .5, 1., 1., 1., .9, .05, .2, .85, 0., 1.7",
         ))
         .unwrap();
-        assert_eq!(s.spheres, [Sphere::from_minray(GLASS)]);
+        assert_eq!(s.spheres, [minray::Sphere::from_minray(GLASS)]);
         assert_eq!(s.ambient, Vec3::new(0.02, 0.02, 0.02));
         assert_eq!((s.depth, s.width, s.height), (3, 32, 32));
         assert_eq!(s.aov_degrees.to_bits(), 25f64.to_bits());
@@ -741,7 +741,7 @@ mod tests {
     #[test]
     fn nested_braces_and_a_trailing_comma_are_ignored() {
         let s = parse(&one_sphere("{{0.,6.,.5},{1.,1.,1.},.9,.05,.2,.85,0.,1.7},")).unwrap();
-        assert_eq!(s.spheres, [Sphere::from_minray(GLASS)]);
+        assert_eq!(s.spheres, [minray::Sphere::from_minray(GLASS)]);
     }
 
     #[test]
@@ -752,7 +752,7 @@ mod tests {
                     SPHERE = { 0., 6., .5, 1., 1., 1., /* radius */ .9, .05, .2, .85, 0., 1.7 };\n\
                     // the end";
         let s = parse(text).unwrap();
-        assert_eq!(s.spheres, [Sphere::from_minray(GLASS)]);
+        assert_eq!(s.spheres, [minray::Sphere::from_minray(GLASS)]);
         assert_eq!(s.depth, 3);
         assert_eq!(s.lines.ambient, [Some(6), Some(7), Some(7)]);
     }
@@ -763,7 +763,7 @@ mod tests {
             "+0, 6.f, 5e-1, 1.F, 1L, 1l, .9, 5E-2, 0.2e0, 85e-2f, 0x0, 17e-1L",
         ))
         .unwrap();
-        assert_eq!(s.spheres, [Sphere::from_minray(GLASS)]);
+        assert_eq!(s.spheres, [minray::Sphere::from_minray(GLASS)]);
         let n = |t| c_number(t).map(|n| n.value);
         assert_eq!(n("010"), Ok(8.0));
         assert_eq!(n("0x1F"), Ok(31.0));

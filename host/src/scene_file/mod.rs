@@ -1,6 +1,6 @@
-//! Scene files: a minray contest header (`.h`) or a cardray TOML scene (`.toml`), read into
+//! minray::Scene files: a minray contest header (`.h`) or a cardray TOML scene (`.toml`), read into
 //! a [`SceneFile`] that remembers the line of every number it read, so that a problem found
-//! later (by [`cardray::Scene::validate`] or [`cardray::Renderer::new`]) can be reported as
+//! later (by [`cardray::minray::Scene::validate`] or [`cardray::minray::Renderer::new`]) can be reported as
 //! `scene.h:9: sphere 2, radius: -1 is negative`.
 //!
 //! A TOML scene with `model = "phong"` is a lecture scene instead, read into a [`WorldFile`]
@@ -26,10 +26,7 @@ mod world_toml;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use cardray::{
-    HitStrategy, MinrayVariant, RenderSettings, Renderer, SPHERE_FIELDS, Scene, SceneError, Sphere,
-    Vec3,
-};
+use cardray::{SceneError, Vec3, minray};
 
 pub use minray_header::parse_minray_header;
 pub use toml_format::parse_toml;
@@ -46,7 +43,7 @@ pub struct SceneFile {
     /// The file the scene was read from (as given to the parser).
     pub path: PathBuf,
     /// The spheres, in file order.
-    pub spheres: Vec<Sphere<f64>>,
+    pub spheres: Vec<minray::Sphere<f64>>,
     /// The ambient colour.
     pub ambient: Vec3<f64>,
     /// Horizontal angle of view in degrees (minray's `AOV`).
@@ -58,7 +55,7 @@ pub struct SceneFile {
     /// Picture height in pixels (a header's `SIZE`).
     pub height: u32,
     /// The constant set the file asks for; headers never name one.
-    pub variant: Option<MinrayVariant>,
+    pub variant: Option<minray::Variant>,
     /// Where each number came from.
     lines: Lines,
     /// Which format the file was in (decides how sphere fields are named in messages).
@@ -70,7 +67,7 @@ pub struct SceneFile {
 #[derive(Clone, Debug, Default, PartialEq)]
 struct Lines {
     /// Per sphere: the line where the sphere starts and the line of each of its 12 numbers,
-    /// in [`SPHERE_FIELDS`] order.
+    /// in [`minray::SPHERE_FIELDS`] order.
     spheres: Vec<SphereLines>,
     /// The ambient colour's components.
     ambient: [Option<u32>; 3],
@@ -101,7 +98,7 @@ enum Format {
     Toml,
 }
 
-/// How the TOML format names a sphere's numbers, in [`SPHERE_FIELDS`] order.
+/// How the TOML format names a sphere's numbers, in [`minray::SPHERE_FIELDS`] order.
 const TOML_SPHERE_FIELDS: [&str; 12] = [
     "centre x",
     "centre y",
@@ -121,12 +118,12 @@ const AMBIENT_FIELDS: [&str; 3] = ["red", "green", "blue"];
 
 impl SceneFile {
     /// The scene, borrowing the spheres.
-    pub fn scene(&self) -> Scene<'_, f64> {
-        Scene::new(&self.spheres, self.ambient, self.aov_degrees)
+    pub fn scene(&self) -> minray::Scene<'_, f64> {
+        minray::Scene::new(&self.spheres, self.ambient, self.aov_degrees)
     }
 
     /// Turns a core [`SceneError`] (from validating [`Self::scene`], or from
-    /// [`cardray::Renderer::new`] with any settings) into a [`SceneFileError`] for this file,
+    /// [`cardray::minray::Renderer::new`] with any settings) into a [`SceneFileError`] for this file,
     /// pointing at the line of the offending number when it came from the file.
     ///
     /// Picture-size, depth and angle-of-view errors get a line only when the value in the
@@ -208,31 +205,31 @@ impl SceneFile {
 
     fn field_name(&self, field: usize) -> &'static str {
         let names = match self.format {
-            Format::MinrayHeader => &SPHERE_FIELDS,
+            Format::MinrayHeader => &minray::SPHERE_FIELDS,
             Format::Toml => &TOML_SPHERE_FIELDS,
         };
         names.get(field).copied().unwrap_or("?")
     }
 
     /// Checks the scene and the file's own depth, size and angle of view, as
-    /// [`cardray::Renderer::new`] will; every parser ends with this.
+    /// [`cardray::minray::Renderer::new`] will; every parser ends with this.
     fn checked(self) -> Result<Self, SceneFileError> {
-        let settings = RenderSettings {
+        let settings = minray::Settings {
             width: self.width,
             height: self.height,
             depth: self.depth,
-            variant: MinrayVariant::Listing,
-            hit_strategy: HitStrategy::Original,
+            variant: minray::Variant::Listing,
+            hit_strategy: minray::HitStrategy::Original,
         };
-        match Renderer::<f64>::new(&self.scene(), &settings) {
+        match minray::Renderer::<f64>::new(&self.scene(), &settings) {
             Ok(_) => Ok(self),
             Err(e) => Err(self.locate(&e)),
         }
     }
 }
 
-/// A sphere's twelve numbers in [`SPHERE_FIELDS`] order.
-fn sphere_numbers(s: &Sphere<f64>) -> [f64; 12] {
+/// A sphere's twelve numbers in [`minray::SPHERE_FIELDS`] order.
+fn sphere_numbers(s: &minray::Sphere<f64>) -> [f64; 12] {
     s.to_minray()
 }
 
@@ -442,23 +439,23 @@ mod tests {
     #[test]
     fn locate_gives_lines_only_for_the_files_own_settings() {
         let h = parse_minray_header(Path::new("minray.h"), HEADER).unwrap();
-        let settings = |width, height, depth| RenderSettings {
+        let settings = |width, height, depth| minray::Settings {
             width,
             height,
             depth,
-            variant: MinrayVariant::Card,
-            hit_strategy: HitStrategy::Original,
+            variant: minray::Variant::Card,
+            hit_strategy: minray::HitStrategy::Original,
         };
         let scene = h.scene();
         // A command-line size of 0 is not the file's fault.
-        let e = Renderer::new(&scene, &settings(0, 0, 3)).unwrap_err();
+        let e = minray::Renderer::new(&scene, &settings(0, 0, 3)).unwrap_err();
         let located = h.locate(&e);
         assert_eq!(located.line, None);
         assert_eq!(
             located.to_string(),
             "minray.h: picture size 0x0: both sides must be at least 1"
         );
-        let e = Renderer::new(&scene, &settings(512, 512, 99)).unwrap_err();
+        let e = minray::Renderer::new(&scene, &settings(512, 512, 99)).unwrap_err();
         assert_eq!(h.locate(&e).line, None);
         // Errors carrying the file's own values point at the file.
         let e = SceneError::DepthTooLarge { depth: 3, max: 16 };

@@ -27,7 +27,7 @@
 use std::ops::Range;
 use std::path::Path;
 
-use cardray::{MinrayVariant, Sphere, Vec3};
+use cardray::{Vec3, minray};
 use serde::Deserialize;
 use serde::de::IgnoredAny;
 use toml::Spanned;
@@ -207,8 +207,8 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
     let aov = doc.camera.as_ref().and_then(|c| c.aov.as_ref());
     lines.aov = aov.map(|a| line(a.span()));
     let variant = render.and_then(|r| r.variant).map(|v| match v {
-        VariantName::Card => MinrayVariant::Card,
-        VariantName::Listing => MinrayVariant::Listing,
+        VariantName::Card => minray::Variant::Card,
+        VariantName::Listing => minray::Variant::Listing,
     });
 
     let mut spheres = Vec::with_capacity(doc.sphere.len());
@@ -236,7 +236,7 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
             optional(&s.kl, 0.0),
             optional(&s.ir, 1.0),
         ];
-        spheres.push(Sphere::from_minray(numbers.map(|n| n.0)));
+        spheres.push(minray::Sphere::from_minray(numbers.map(|n| n.0)));
         lines.spheres.push(SphereLines {
             start: Some(line(table.span())),
             fields: numbers.map(|n| n.1),
@@ -374,7 +374,7 @@ mod tests {
         let s = parse_toml(Path::new("t.toml"), SPHERE).unwrap();
         assert_eq!(
             s.spheres,
-            [Sphere::from_minray([
+            [minray::Sphere::from_minray([
                 0., 6., 0.5, 1., 1., 1., 0.9, 0., 0., 0., 0., 1.
             ])]
         );
@@ -399,16 +399,16 @@ mod tests {
         let s = parse_toml(Path::new("t.toml"), text).unwrap();
         assert_eq!(
             s.spheres,
-            [Sphere::from_minray([
+            [minray::Sphere::from_minray([
                 1., 2., 3., 0.5, 0.6, 0.7, 2., 0.1, 0.2, 0.3, 0.4, 1.5
             ])]
         );
         assert_eq!(s.ambient, Vec3::new(0.1, 0.2, 0.3));
         assert_eq!((s.width, s.height, s.depth), (40, 30, 5));
         assert_eq!(s.aov_degrees.to_bits(), 40.5f64.to_bits());
-        assert_eq!(s.variant, Some(MinrayVariant::Card));
+        assert_eq!(s.variant, Some(minray::Variant::Card));
         let s = parse_toml(Path::new("t.toml"), "[render]\nvariant = \"listing\"\n").unwrap();
-        assert_eq!(s.variant, Some(MinrayVariant::Listing));
+        assert_eq!(s.variant, Some(minray::Variant::Listing));
     }
 
     #[test]

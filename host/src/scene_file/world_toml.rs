@@ -33,7 +33,7 @@
 //!
 //! The file is read into a [`WorldFile`] of `f64` numbers that remembers the line of every
 //! table and key; [`WorldFile::data`] converts it to any number format, and
-//! [`WorldData::with_world`] lends out the [`World`] (whose polygons borrow the vertex
+//! [`WorldData::with_world`] lends out the [`whitted::World`] (whose polygons borrow the vertex
 //! arrays). Every table refuses keys it does not know, and keys that do not apply to a
 //! shape, light or camera of that kind are errors too.
 
@@ -43,10 +43,7 @@ use std::path::{Path, PathBuf};
 use cardray::shapes::{
     AaBox, Cone, Cylinder, Extent, FillRule, Plane, Polygon, Shape, Sphere, Triangle,
 };
-use cardray::{
-    Camera, Light, LookAt, Object, PhongMaterial, Real, Sampling, SceneError, Transform, Vec3,
-    World, WorldRenderer, WorldSettings,
-};
+use cardray::{Real, SceneError, Vec3, geom, whitted};
 use serde::Deserialize;
 use serde::de::IgnoredAny;
 use toml::Spanned;
@@ -83,9 +80,9 @@ pub struct WorldFile {
     /// The file the scene was read from (as given to the parser).
     pub path: PathBuf,
     /// Picture size, depth, sampling and seed (defaults a command line may override).
-    pub settings: WorldSettings,
+    pub settings: whitted::Settings,
     /// The camera.
-    pub camera: Camera<f64>,
+    pub camera: whitted::Camera<f64>,
     /// The ambient light.
     pub ambient: Vec3<f64>,
     /// What rays that hit nothing see.
@@ -93,7 +90,7 @@ pub struct WorldFile {
     /// The materials, in file order, with their names.
     pub materials: Vec<NamedMaterial>,
     /// The lights, in file order.
-    pub lights: Vec<Light<f64>>,
+    pub lights: Vec<whitted::Light<f64>>,
     /// The objects, in file order.
     pub objects: Vec<ObjectSpec<f64>>,
     /// The vertex arrays polygons refer to ([`ShapeSpec::Polygon`]).
@@ -107,7 +104,7 @@ pub struct NamedMaterial {
     /// `name = "..."`.
     pub name: String,
     /// The numbers.
-    pub material: PhongMaterial<f64>,
+    pub material: whitted::Material<f64>,
 }
 
 /// An object as owned data: a [`ShapeSpec`] instead of a [`Shape`], so that polygons can
@@ -117,7 +114,7 @@ pub struct ObjectSpec<R> {
     /// The geometry, in local coordinates.
     pub shape: ShapeSpec<R>,
     /// Local to world, when the file gives a `transform`.
-    pub transform: Option<Transform<R>>,
+    pub transform: Option<geom::Transform<R>>,
     /// Index into the materials.
     pub material: usize,
 }
@@ -258,15 +255,15 @@ fn extent_to_real<R: Real>(e: Extent<f64>) -> Extent<R> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct WorldData<R> {
     /// The camera.
-    pub camera: Camera<R>,
+    pub camera: whitted::Camera<R>,
     /// The ambient light.
     pub ambient: Vec3<R>,
     /// The background.
     pub background: Vec3<R>,
     /// The materials, in file order.
-    pub materials: Vec<PhongMaterial<R>>,
+    pub materials: Vec<whitted::Material<R>>,
     /// The lights, in file order.
-    pub lights: Vec<Light<R>>,
+    pub lights: Vec<whitted::Light<R>>,
     /// The polygons' vertex arrays.
     pub vertex_arrays: Vec<Vec<Vec3<R>>>,
     /// The objects, in file order.
@@ -276,17 +273,17 @@ pub struct WorldData<R> {
 impl<R: Real> WorldData<R> {
     /// Builds the objects (polygons borrowing [`Self::vertex_arrays`]) and calls `f` with
     /// the world.
-    pub fn with_world<T>(&self, f: impl FnOnce(&World<'_, R>) -> T) -> T {
-        let objects: Vec<Object<'_, R>> = self
+    pub fn with_world<T>(&self, f: impl FnOnce(&whitted::World<'_, R>) -> T) -> T {
+        let objects: Vec<whitted::Object<'_, R>> = self
             .objects
             .iter()
-            .map(|o| Object {
+            .map(|o| whitted::Object {
                 shape: o.shape.shape(&self.vertex_arrays),
                 transform: o.transform,
                 material: o.material,
             })
             .collect();
-        let world = World::new(
+        let world = whitted::World::new(
             &objects,
             &self.materials,
             &self.lights,
@@ -304,8 +301,8 @@ impl WorldFile {
         let v = Vec3::<R>::from_f64;
         let r = R::from_f64;
         let camera = match self.camera {
-            Camera::Minray { aov_degrees } => Camera::Minray { aov_degrees },
-            Camera::LookAt(c) => Camera::LookAt(LookAt {
+            whitted::Camera::Minray { aov_degrees } => whitted::Camera::Minray { aov_degrees },
+            whitted::Camera::LookAt(c) => whitted::Camera::LookAt(whitted::LookAt {
                 eye: v(c.eye),
                 target: v(c.target),
                 up: v(c.up),
@@ -319,7 +316,7 @@ impl WorldFile {
             .iter()
             .map(|m| {
                 let m = &m.material;
-                PhongMaterial {
+                whitted::Material {
                     colour: v(m.colour),
                     ambient: r(m.ambient),
                     diffuse: r(m.diffuse),
@@ -335,32 +332,32 @@ impl WorldFile {
             .lights
             .iter()
             .map(|l| match *l {
-                Light::Point { position, colour } => Light::Point {
+                whitted::Light::Point { position, colour } => whitted::Light::Point {
                     position: v(position),
                     colour: v(colour),
                 },
-                Light::Directional { direction, colour } => Light::Directional {
+                whitted::Light::Directional { direction, colour } => whitted::Light::Directional {
                     direction: v(direction),
                     colour: v(colour),
                 },
-                Light::Sphere {
+                whitted::Light::Sphere {
                     centre,
                     radius,
                     colour,
                     samples,
-                } => Light::Sphere {
+                } => whitted::Light::Sphere {
                     centre: v(centre),
                     radius: r(radius),
                     colour: v(colour),
                     samples,
                 },
-                Light::Rectangle {
+                whitted::Light::Rectangle {
                     corner,
                     edge_u,
                     edge_v,
                     colour,
                     samples,
-                } => Light::Rectangle {
+                } => whitted::Light::Rectangle {
                     corner: v(corner),
                     edge_u: v(edge_u),
                     edge_v: v(edge_v),
@@ -385,14 +382,14 @@ impl WorldFile {
                 .iter()
                 .map(|o| ObjectSpec {
                     shape: o.shape.to_real(),
-                    transform: o.transform.as_ref().map(Transform::from_f64),
+                    transform: o.transform.as_ref().map(geom::Transform::from_f64),
                     material: o.material,
                 })
                 .collect(),
         }
     }
 
-    /// Turns a core [`SceneError`] (from [`World::validate`] or [`WorldRenderer::new`] on
+    /// Turns a core [`SceneError`] (from [`whitted::World::validate`] or [`whitted::Renderer::new`] on
     /// [`Self::data`], with any settings) into a [`SceneFileError`] for this file, pointing
     /// at the object, material, light or key it is about.
     ///
@@ -422,10 +419,10 @@ impl WorldFile {
             }
             SceneError::AngleOfView(angle) => {
                 let own = match self.camera {
-                    Camera::Minray { aov_degrees } => aov_degrees,
-                    Camera::LookAt(c) => c.vfov_degrees,
+                    whitted::Camera::Minray { aov_degrees } => aov_degrees,
+                    whitted::Camera::LookAt(c) => c.vfov_degrees,
                 };
-                let key = if matches!(self.camera, Camera::Minray { .. }) {
+                let key = if matches!(self.camera, whitted::Camera::Minray { .. }) {
                     "aov"
                 } else {
                     "fov"
@@ -439,10 +436,12 @@ impl WorldFile {
             SceneError::Camera(reason) => {
                 let key = match self.camera {
                     _ if !reason.contains("aperture") => None,
-                    Camera::LookAt(c) if !(c.aperture >= 0.0 && c.aperture.is_finite()) => {
+                    whitted::Camera::LookAt(c)
+                        if !(c.aperture >= 0.0 && c.aperture.is_finite()) =>
+                    {
                         Some("aperture")
                     }
-                    Camera::LookAt(c)
+                    whitted::Camera::LookAt(c)
                         if !(c.focus_distance > 0.0 && c.focus_distance.is_finite()) =>
                     {
                         Some("focus_distance")
@@ -472,14 +471,16 @@ impl WorldFile {
             }
             SceneError::Sampling(reason) => {
                 let key = match s.sampling {
-                    Sampling::Regular { .. } | Sampling::Jittered { .. } => "samples",
-                    Sampling::Adaptive { threshold, .. }
+                    whitted::Sampling::Regular { .. } | whitted::Sampling::Jittered { .. } => {
+                        "samples"
+                    }
+                    whitted::Sampling::Adaptive { threshold, .. }
                         if !(threshold >= 0.0 && threshold.is_finite()) =>
                     {
                         "threshold"
                     }
-                    Sampling::Adaptive { .. } => "max_depth",
-                    Sampling::Centre => "sampling",
+                    whitted::Sampling::Adaptive { .. } => "max_depth",
+                    whitted::Sampling::Centre => "sampling",
                 };
                 let line = match key {
                     "samples" => l.samples,
@@ -557,12 +558,12 @@ impl WorldFile {
         }
     }
 
-    /// Checks the world and the file's own settings as [`WorldRenderer::new`] will; the
+    /// Checks the world and the file's own settings as [`whitted::Renderer::new`] will; the
     /// parser ends with this.
     fn checked(self) -> Result<Self, SceneFileError> {
         let result = self
             .data::<f64>()
-            .with_world(|world| WorldRenderer::new(world, &self.settings).map(|_| ()));
+            .with_world(|world| whitted::Renderer::new(world, &self.settings).map(|_| ()));
         match result {
             Ok(()) => Ok(self),
             Err(e) => Err(self.locate(&e)),
@@ -571,12 +572,12 @@ impl WorldFile {
 }
 
 /// A light's kind as scene files spell it.
-pub fn light_kind<R>(light: &Light<R>) -> &'static str {
+pub fn light_kind<R>(light: &whitted::Light<R>) -> &'static str {
     match light {
-        Light::Point { .. } => "point",
-        Light::Directional { .. } => "directional",
-        Light::Sphere { .. } => "sphere",
-        Light::Rectangle { .. } => "rectangle",
+        whitted::Light::Point { .. } => "point",
+        whitted::Light::Directional { .. } => "directional",
+        whitted::Light::Sphere { .. } => "sphere",
+        whitted::Light::Rectangle { .. } => "rectangle",
     }
 }
 
@@ -632,8 +633,8 @@ fn keyword_key(
         .map(|(key, _)| *key)
 }
 
-/// The key of a material that [`PhongMaterial::validate`] refuses.
-fn material_key(m: &PhongMaterial<f64>) -> Option<&'static str> {
+/// The key of a material that [`whitted::Material::validate`] refuses.
+fn material_key(m: &whitted::Material<f64>) -> Option<&'static str> {
     let weights = [
         ("ambient", m.ambient),
         ("diffuse", m.diffuse),
@@ -827,7 +828,7 @@ struct RotateTable {
 /// Reads a lecture scene (`model = "phong"`; see `docs/scene-format.md`). `path` is used in
 /// messages only.
 ///
-/// The world and the file's settings are checked (as [`WorldRenderer::new`] checks them, in
+/// The world and the file's settings are checked (as [`whitted::Renderer::new`] checks them, in
 /// `f64`) before it is returned; every error the file causes names its line.
 pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileError> {
     if probe(path, text)? == Model::Classic {
@@ -1018,8 +1019,8 @@ impl Reader<'_> {
         &self,
         render: Option<&RenderTable>,
         lines: &mut WorldLines,
-    ) -> Result<WorldSettings, SceneFileError> {
-        let mut settings = WorldSettings::new(DEFAULT_SIZE, DEFAULT_SIZE);
+    ) -> Result<whitted::Settings, SceneFileError> {
+        let mut settings = whitted::Settings::new(DEFAULT_SIZE, DEFAULT_SIZE);
         settings.depth = DEFAULT_DEPTH;
         let Some(t) = render else {
             return Ok(settings);
@@ -1095,19 +1096,19 @@ impl Reader<'_> {
                         ),
                     ));
                 }
-                Sampling::Centre
+                whitted::Sampling::Centre
             }
             Some("centre" | "center") => {
                 sampling_only("centre", &[])?;
-                Sampling::Centre
+                whitted::Sampling::Centre
             }
             Some(k @ ("regular" | "jittered")) => {
                 sampling_only(k, &["samples"])?;
                 let n = t.samples.as_ref().map_or(DEFAULT_SAMPLES, |s| *s.get_ref());
                 if k == "regular" {
-                    Sampling::Regular { n }
+                    whitted::Sampling::Regular { n }
                 } else {
-                    Sampling::Jittered { n }
+                    whitted::Sampling::Jittered { n }
                 }
             }
             Some("adaptive") => {
@@ -1120,7 +1121,7 @@ impl Reader<'_> {
                     .max_depth
                     .as_ref()
                     .map_or(DEFAULT_MAX_DEPTH, |d| *d.get_ref());
-                Sampling::Adaptive {
+                whitted::Sampling::Adaptive {
                     threshold,
                     max_depth,
                 }
@@ -1143,9 +1144,9 @@ impl Reader<'_> {
         &self,
         table: Option<&Spanned<CameraTable>>,
         lines: &mut WorldLines,
-    ) -> Result<Camera<f64>, SceneFileError> {
+    ) -> Result<whitted::Camera<f64>, SceneFileError> {
         let Some(table) = table else {
-            return Ok(Camera::Minray {
+            return Ok(whitted::Camera::Minray {
                 aov_degrees: DEFAULT_AOV,
             });
         };
@@ -1190,7 +1191,7 @@ impl Reader<'_> {
                     Some(a) => self.number(a, "camera, aov")?,
                     None => DEFAULT_AOV,
                 };
-                Camera::Minray { aov_degrees }
+                whitted::Camera::Minray { aov_degrees }
             }
             "look-at" => {
                 self.only(
@@ -1228,7 +1229,7 @@ impl Reader<'_> {
                 let aperture = optional(&c.aperture, "aperture", 0.0)?;
                 let focus_distance =
                     optional(&c.focus_distance, "focus_distance", (target - eye).length())?;
-                Camera::LookAt(LookAt {
+                whitted::Camera::LookAt(whitted::LookAt {
                     eye,
                     target,
                     up,
@@ -1296,7 +1297,7 @@ impl Reader<'_> {
             }
             None => DEFAULT_SHININESS,
         };
-        let material = PhongMaterial {
+        let material = whitted::Material {
             colour,
             ambient,
             diffuse,
@@ -1313,7 +1314,7 @@ impl Reader<'_> {
         &self,
         i: usize,
         table: &Spanned<LightTable>,
-    ) -> Result<(Light<f64>, Item), SceneFileError> {
+    ) -> Result<(whitted::Light<f64>, Item), SceneFileError> {
         let t = table.get_ref();
         let kind = t.kind.get_ref().as_str();
         let mut item = Item {
@@ -1404,15 +1405,15 @@ impl Reader<'_> {
             .as_ref()
             .map_or(DEFAULT_LIGHT_SAMPLES, |s| *s.get_ref());
         let light = match kind {
-            "point" => Light::Point {
+            "point" => whitted::Light::Point {
                 position: required(&t.position, "position")?,
                 colour,
             },
-            "directional" => Light::Directional {
+            "directional" => whitted::Light::Directional {
                 direction: required(&t.direction, "direction")?,
                 colour,
             },
-            "sphere" => Light::Sphere {
+            "sphere" => whitted::Light::Sphere {
                 centre: required(&t.centre, "centre")?,
                 radius: match &t.radius {
                     Some(r) => self.number(r, &format!("{place}, radius"))?,
@@ -1425,7 +1426,7 @@ impl Reader<'_> {
                 colour,
                 samples,
             },
-            _ => Light::Rectangle {
+            _ => whitted::Light::Rectangle {
                 corner: required(&t.corner, "corner")?,
                 edge_u: required(&t.edge_u, "edge_u")?,
                 edge_v: required(&t.edge_v, "edge_v")?,
@@ -1641,7 +1642,7 @@ impl Reader<'_> {
         &self,
         steps: &Spanned<Vec<Spanned<StepTable>>>,
         place: &str,
-    ) -> Result<Option<Transform<f64>>, SceneFileError> {
+    ) -> Result<Option<geom::Transform<f64>>, SceneFileError> {
         use glam::{DAffine3, DMat3, DVec3};
         if steps.get_ref().is_empty() {
             return Ok(None);
@@ -1751,17 +1752,19 @@ impl Reader<'_> {
             } else {
                 unreachable!("one step kind was checked to be given")
             };
-            if let Err(e) = Transform::try_from_glam(affine) {
+            if let Err(e) = geom::Transform::try_from_glam(affine) {
                 return Err(self.fail(line, format!("{here}: {}", e.reason())));
             }
             total = affine * total;
         }
-        Transform::try_from_glam(total).map(Some).map_err(|e| {
-            self.fail(
-                self.line(steps),
-                format!("{place}, transform: {}", e.reason()),
-            )
-        })
+        geom::Transform::try_from_glam(total)
+            .map(Some)
+            .map_err(|e| {
+                self.fail(
+                    self.line(steps),
+                    format!("{place}, transform: {}", e.reason()),
+                )
+            })
     }
 }
 
@@ -1836,9 +1839,9 @@ mod tests {
             (w.settings.width, w.settings.height, w.settings.depth),
             (512, 512, 5)
         );
-        assert_eq!(w.settings.sampling, Sampling::Centre);
+        assert_eq!(w.settings.sampling, whitted::Sampling::Centre);
         assert_eq!(w.settings.seed, 0);
-        assert_eq!(w.camera, Camera::Minray { aov_degrees: 25.0 });
+        assert_eq!(w.camera, whitted::Camera::Minray { aov_degrees: 25.0 });
         assert_eq!(w.ambient, Vec3::new(0.0, 0.0, 0.0));
         assert!(w.objects.is_empty() && w.lights.is_empty() && w.materials.is_empty());
     }
@@ -1945,7 +1948,7 @@ material = "glass"
         assert_eq!((s.width, s.height, s.depth, s.seed), (40, 30, 7, 99));
         assert_eq!(
             s.sampling,
-            Sampling::Adaptive {
+            whitted::Sampling::Adaptive {
                 threshold: 0.1,
                 max_depth: 4
             }
@@ -1954,7 +1957,7 @@ material = "glass"
         assert_eq!(w.background, Vec3::new(0.4, 0.5, 0.6));
         assert_eq!(
             w.camera,
-            Camera::LookAt(LookAt {
+            whitted::Camera::LookAt(whitted::LookAt {
                 eye: Vec3::new(0.0, -5.0, 1.0),
                 target: Vec3::new(0.0, 0.0, 1.0),
                 up: Vec3::new(0.0, 0.0, 1.0),
@@ -1967,7 +1970,7 @@ material = "glass"
             w.materials,
             [NamedMaterial {
                 name: "glass".to_owned(),
-                material: PhongMaterial {
+                material: whitted::Material {
                     colour: Vec3::new(0.9, 0.95, 1.0),
                     ambient: 0.1,
                     diffuse: 0.2,
@@ -1981,13 +1984,19 @@ material = "glass"
         );
         assert_eq!(
             w.lights[0],
-            Light::Point {
+            whitted::Light::Point {
                 position: Vec3::new(1.0, 2.0, 3.0),
                 colour: Vec3::new(2.0, 1.0, 1.0),
             }
         );
-        assert!(matches!(w.lights[2], Light::Sphere { samples: 3, .. }));
-        assert!(matches!(w.lights[3], Light::Rectangle { samples: 4, .. }));
+        assert!(matches!(
+            w.lights[2],
+            whitted::Light::Sphere { samples: 3, .. }
+        ));
+        assert!(matches!(
+            w.lights[3],
+            whitted::Light::Rectangle { samples: 4, .. }
+        ));
         let kinds: Vec<&str> = w.objects.iter().map(|o| o.shape.kind()).collect();
         assert_eq!(
             kinds,

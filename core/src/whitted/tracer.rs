@@ -18,20 +18,22 @@
 //! Secondary rays start a few ULPs off the surface along the geometric normal, on the side
 //! they leave from ([`Real::offset_from_surface`]); they then accept any `t > 0`.
 
-use crate::light::Light;
-use crate::look_at::concentric_disc;
-use crate::material::PhongMaterial;
-use crate::object::Object;
-use crate::sampling::PixelRng;
+use super::camera::concentric_disc;
+use super::light::Light;
+use super::material::Material;
+use super::object::Object;
+use super::sampling::PixelRng;
+use super::world::World;
+use crate::geom::{offset_point, reflect, refract};
+use crate::num::powi;
 use crate::shapes::SurfaceHit;
-use crate::world::World;
 use crate::{Ray, Real, Vec3};
 
 /// Traces rays through a [`World`].
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct WhittedTracer<'w, R> {
+pub(crate) struct Tracer<'w, R> {
     objects: &'w [Object<'w, R>],
-    materials: &'w [PhongMaterial<R>],
+    materials: &'w [Material<R>],
     lights: &'w [Light<R>],
     ambient: Vec3<R>,
     background: Vec3<R>,
@@ -39,7 +41,7 @@ pub(crate) struct WhittedTracer<'w, R> {
     far: R,
 }
 
-impl<'w, R: Real> WhittedTracer<'w, R> {
+impl<'w, R: Real> Tracer<'w, R> {
     pub(crate) fn new(world: &World<'w, R>) -> Self {
         Self {
             objects: world.objects,
@@ -106,14 +108,10 @@ impl<'w, R: Real> WhittedTracer<'w, R> {
             } else {
                 m.refractive_index
             };
-            let cos_i = -d.dot(n);
-            let k = R::ONE - eta * eta * (R::ONE - cos_i * cos_i);
-            let bent = if k < R::ZERO {
+            let bent = match refract(d, n, eta) {
+                Some(dir) => Ray::new(offset_point(point, -ng), dir),
                 // Total internal reflection: the light that cannot leave is reflected.
-                Ray::new(above, reflect(d, n))
-            } else {
-                let dir = (d * eta).add_scaled(eta * cos_i - k.sqrt(), n);
-                Ray::new(offset_point(point, -ng), dir.unit())
+                None => Ray::new(above, reflect(d, n)),
             };
             colour = colour.add_scaled(m.transmission, self.trace(&bent, depth - 1, rng));
         }
@@ -127,7 +125,7 @@ impl<'w, R: Real> WhittedTracer<'w, R> {
         p: Vec3<R>,
         n: Vec3<R>,
         d: Vec3<R>,
-        m: &PhongMaterial<R>,
+        m: &Material<R>,
         rng: &mut PixelRng,
     ) -> Vec3<R> {
         let phong = |l: Vec3<R>| -> Vec3<R> {
@@ -210,47 +208,5 @@ fn stratified<R: Real>(n: u32, rng: &mut PixelRng, mut f: impl FnMut(R, R)) {
             let b = (R::from_i32(j as i32) + rng.next()) * inv;
             f(a, b);
         }
-    }
-}
-
-/// `d` mirrored about the surface with normal `n`: `d - 2 (d.n) n`.
-#[inline]
-pub(crate) fn reflect<R: Real>(d: Vec3<R>, n: Vec3<R>) -> Vec3<R> {
-    let k = d.dot(n);
-    d.add_scaled(-(k + k), n)
-}
-
-/// `x^n` by repeated squaring (exact for small `n`, deterministic for all).
-pub(crate) fn powi<R: Real>(mut x: R, mut n: u32) -> R {
-    let mut result = R::ONE;
-    while n > 0 {
-        if n & 1 == 1 {
-            result = result * x;
-        }
-        x = x * x;
-        n >>= 1;
-    }
-    result
-}
-
-/// `point` moved off the surface to the side `normal` faces.
-pub(crate) fn offset_point<R: Real>(point: Vec3<R>, normal: Vec3<R>) -> Vec3<R> {
-    Vec3::new(
-        point.x.offset_from_surface(normal.x),
-        point.y.offset_from_surface(normal.y),
-        point.z.offset_from_surface(normal.z),
-    )
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn powers_and_reflection() {
-        assert_eq!(powi(2.0_f64, 10), 1024.0);
-        assert_eq!(powi(0.5_f32, 0), 1.0);
-        let r = reflect(Vec3::new(1.0_f64, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
-        assert_eq!(r, Vec3::new(1.0, 1.0, 0.0));
     }
 }

@@ -1,35 +1,36 @@
 //! The lecture's scene: objects of every primitive, materials, lights and a camera.
 
+use super::camera::Camera;
+use super::light::Light;
+use super::material::Material;
+use super::object::Object;
+use super::sampling::Sampling;
 use crate::error::SceneError;
-use crate::light::Light;
-use crate::look_at::Camera;
-use crate::material::PhongMaterial;
-use crate::object::Object;
-use crate::sampling::Sampling;
-use crate::shapes::{Extent, Shape};
-use crate::{Real, Transform, Vec3};
+use crate::geom::Transform;
+use crate::shapes::Shape;
+use crate::{Real, Vec3};
 
 /// A scene for the lecture's renderer. Like minray's [`crate::Scene`] it borrows its
 /// arrays, so it can be `static`:
 ///
 /// ```
 /// use cardray::shapes::{Plane, Shape, Sphere};
-/// use cardray::{Camera, Light, LookAt, Object, PhongMaterial, Vec3, World};
+/// use cardray::{whitted, Vec3};
 ///
-/// static MATERIALS: [PhongMaterial<f32>; 1] = [PhongMaterial::matte(Vec3::new(0.8, 0.8, 0.8))];
-/// static OBJECTS: [Object<'static, f32>; 2] = [
-///     Object::new(Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.0, 1.0), 1.0)), 0),
-///     Object::new(Shape::Plane(Plane::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0))), 0),
+/// static MATERIALS: [whitted::Material<f32>; 1] = [whitted::Material::matte(Vec3::new(0.8, 0.8, 0.8))];
+/// static OBJECTS: [whitted::Object<'static, f32>; 2] = [
+///     whitted::Object::new(Shape::Sphere(Sphere::new(Vec3::new(0.0, 0.0, 1.0), 1.0)), 0),
+///     whitted::Object::new(Shape::Plane(Plane::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0))), 0),
 /// ];
-/// static LIGHTS: [Light<f32>; 1] = [Light::Point {
+/// static LIGHTS: [whitted::Light<f32>; 1] = [whitted::Light::Point {
 ///     position: Vec3::new(3.0, -3.0, 6.0),
 ///     colour: Vec3::new(1.0, 1.0, 1.0),
 /// }];
-/// static WORLD: World<'static, f32> = World::new(
+/// static WORLD: whitted::World<'static, f32> = whitted::World::new(
 ///     &OBJECTS,
 ///     &MATERIALS,
 ///     &LIGHTS,
-///     Camera::LookAt(LookAt::pinhole(
+///     whitted::Camera::LookAt(whitted::LookAt::pinhole(
 ///         Vec3::new(0.0, -6.0, 2.0),
 ///         Vec3::new(0.0, 0.0, 1.0),
 ///         Vec3::new(0.0, 0.0, 1.0),
@@ -45,7 +46,7 @@ pub struct World<'a, R> {
     /// Everything a ray can hit.
     pub objects: &'a [Object<'a, R>],
     /// The materials objects refer to by index.
-    pub materials: &'a [PhongMaterial<R>],
+    pub materials: &'a [Material<R>],
     /// The lights.
     pub lights: &'a [Light<R>],
     /// The camera.
@@ -60,7 +61,7 @@ impl<'a, R> World<'a, R> {
     /// A world from its parts; usable in `static` items.
     pub const fn new(
         objects: &'a [Object<'a, R>],
-        materials: &'a [PhongMaterial<R>],
+        materials: &'a [Material<R>],
         lights: &'a [Light<R>],
         camera: Camera<R>,
         ambient: Vec3<R>,
@@ -79,7 +80,7 @@ impl<'a, R> World<'a, R> {
 
 impl<R: Real> World<'_, R> {
     /// Checks every object, material and light (the camera is checked with the picture
-    /// size when a [`crate::WorldRenderer`] is made).
+    /// size when a [`crate::Renderer`] is made).
     pub fn validate(&self) -> Result<(), SceneError> {
         if !self.ambient.is_finite() {
             return Err(SceneError::NonFiniteAmbient);
@@ -134,21 +135,18 @@ impl<R: Real> World<'_, R> {
     /// For a bounded format (fixed point): every distance the renderer squares, from a ray
     /// origin (the eye, a point of an object) or a light to an object, must be at most
     /// [`Real::MAX_DISTANCE`], and spheres at least [`Real::MIN_RADIUS`] in radius. Objects
-    /// are bounded by spheres (centre and radius, carried through their transforms);
-    /// infinite shapes count by their anchor point, so rays that travel far along a plane
-    /// can still leave the format's range (they then see saturated, not wrong, values).
+    /// are bounded by spheres ([`reach`]); unbounded shapes count by their anchor point, so
+    /// rays that travel far along a plane can still leave the format's range (they then see
+    /// saturated, not wrong, values).
     fn check_format_range(&self) -> Result<(), SceneError> {
         if !R::MAX_DISTANCE.is_finite() && !(R::MIN_RADIUS > 0.0) {
             return Ok(()); // f64, f32
         }
-        let f = |v: Vec3<R>| Vec3::new(v.x.to_f64(), v.y.to_f64(), v.z.to_f64());
         let eye = match &self.camera {
             Camera::Minray { .. } => Vec3::ZERO,
-            Camera::LookAt(c) => f(c.eye),
+            Camera::LookAt(c) => c.eye.to_f64(),
         };
-        let bound = |o: &Object<'_, R>| bounding_sphere(o);
         for (index, object) in self.objects.iter().enumerate() {
-            let (centre, radius) = bound(object);
             if let Shape::Sphere(s) = &object.shape {
                 let r = s.radius.to_f64();
                 if !(r >= R::MIN_RADIUS) {
@@ -161,14 +159,15 @@ impl<R: Real> World<'_, R> {
                     });
                 }
             }
+            let (centre, radius) = reach(object);
             let mut span = distance(centre, eye) + radius;
             for other in self.objects {
-                let (c, r) = bound(other);
+                let (c, r) = reach(other);
                 span = span.max(distance(centre, c) + radius + r);
             }
             for light in self.lights {
                 if let Some(p) = light_position(light) {
-                    span = span.max(distance(centre, f(p)) + radius);
+                    span = span.max(distance(centre, p.to_f64()) + radius);
                 }
             }
             if !(span <= R::MAX_DISTANCE) {
@@ -203,11 +202,6 @@ fn carries_rays<R: Real>(t: &Transform<R>) -> bool {
     })
 }
 
-fn distance(a: Vec3<f64>, b: Vec3<f64>) -> f64 {
-    let d = a - b;
-    libm::sqrt(d.dot(d))
-}
-
 /// Where a light's samples come from (directional lights have no position).
 fn light_position<R: Real>(light: &Light<R>) -> Option<Vec3<R>> {
     match *light {
@@ -218,73 +212,43 @@ fn light_position<R: Real>(light: &Light<R>) -> Option<Vec3<R>> {
     }
 }
 
-/// A sphere (in world coordinates, f64) that holds the object's finite part.
-fn bounding_sphere<R: Real>(object: &Object<'_, R>) -> (Vec3<f64>, f64) {
-    let f = |v: Vec3<R>| Vec3::new(v.x.to_f64(), v.y.to_f64(), v.z.to_f64());
-    // Unused when triangles and polygons are compiled out (core features).
-    #[allow(unused_variables)]
-    let of_points = |points: &[Vec3<R>]| {
-        let n = points.len().max(1) as f64;
-        let sum = points.iter().fold(Vec3::ZERO, |acc, &p| acc + f(p));
-        let centre = sum * (1.0 / n);
-        let radius = points
-            .iter()
-            .fold(0.0_f64, |m, &p| m.max(distance(f(p), centre)));
-        (centre, radius)
+/// A sphere (centre and radius, world coordinates, `f64`) holding the object: a sphere
+/// shape's own, carried through the transform (the Frobenius norm bounds how much the
+/// matrix stretches its radius), otherwise the sphere around the world box
+/// ([`Object::bounds`]). An unbounded object counts by its anchor (a plane's point, the
+/// local origin of an infinite cylinder or cone), carried to the world.
+fn reach<R: Real>(object: &Object<'_, R>) -> (Vec3<f64>, f64) {
+    let place = |p: Vec3<R>| match &object.transform {
+        None => p.to_f64(),
+        Some(t) => t.to_world().apply_point(p).to_f64(),
     };
-    #[allow(unused_variables)]
-    let capped = |extent: &Extent<R>, radius_at: &dyn Fn(f64) -> f64| match *extent {
-        Extent::Infinite => (Vec3::ZERO, 0.0),
-        Extent::Capped { z_min, z_max } => {
-            let (lo, hi) = (z_min.to_f64(), z_max.to_f64());
-            let mid = 0.5 * (lo + hi);
-            let half = 0.5 * (hi - lo).abs();
-            let r = radius_at(lo).max(radius_at(hi));
-            (Vec3::new(0.0, 0.0, mid), libm::sqrt(half * half + r * r))
-        }
-    };
-    let (centre, radius) = match &object.shape {
-        Shape::Sphere(s) => (f(s.centre), s.radius.to_f64()),
-        Shape::Plane(p) => (f(p.point), 0.0),
-        #[cfg(feature = "shape-cylinder")]
-        Shape::Cylinder(c) => {
-            let r = c.radius.to_f64();
-            capped(&c.extent, &|_| r)
-        }
-        #[cfg(feature = "shape-cone")]
-        Shape::Cone(c) => capped(&c.extent, &|z: f64| z.abs()),
-        #[cfg(feature = "shape-box")]
-        Shape::AaBox(b) => {
-            let (lo, hi) = (f(b.min), f(b.max));
-            ((lo + hi) * 0.5, distance(lo, hi) * 0.5)
-        }
-        #[cfg(feature = "shape-triangle")]
-        Shape::Triangle(t) => of_points(&t.vertices),
-        #[cfg(feature = "shape-polygon")]
-        Shape::Polygon(p) => of_points(p.vertices),
-        #[cfg(not(feature = "shape-polygon"))]
-        Shape::_Borrowed(_, never) => match *never {},
-    };
-    match &object.transform {
-        None => (centre, radius),
-        Some(t) => {
-            let to_world = t.to_world();
-            let rows = to_world.rows.map(f);
-            // The Frobenius norm bounds how much the matrix stretches any vector.
-            let stretch = libm::sqrt(rows.iter().map(|r| r.dot(*r)).sum::<f64>());
-            let c = Vec3::new(
-                rows[0].dot(centre),
-                rows[1].dot(centre),
-                rows[2].dot(centre),
-            ) + f(to_world.translation);
-            (c, radius * stretch)
-        }
+    if let Shape::Sphere(s) = &object.shape {
+        let stretch = object.transform.as_ref().map_or(1.0, |t| {
+            let rows = t.to_world().rows.map(Vec3::to_f64);
+            libm::sqrt(rows.iter().map(|r| r.dot(*r)).sum::<f64>())
+        });
+        return (place(s.centre), s.radius.to_f64() * stretch);
     }
+    match object.bounds() {
+        Some(b) => {
+            let b = b.to_f64();
+            ((b.min + b.max) * 0.5, distance(b.min, b.max) * 0.5)
+        }
+        None => match &object.shape {
+            Shape::Plane(p) => (place(p.point), 0.0),
+            _ => (place(Vec3::ZERO), 0.0),
+        },
+    }
+}
+
+fn distance(a: Vec3<f64>, b: Vec3<f64>) -> f64 {
+    let d = a - b;
+    libm::sqrt(d.dot(d))
 }
 
 /// How to render a [`World`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WorldSettings {
+pub struct Settings {
     /// Picture width in pixels.
     pub width: u32,
     /// Picture height in pixels.
@@ -297,7 +261,7 @@ pub struct WorldSettings {
     pub seed: u64,
 }
 
-impl WorldSettings {
+impl Settings {
     /// `width x height`, depth 5, one ray per pixel, seed 0.
     pub const fn new(width: u32, height: u32) -> Self {
         Self {

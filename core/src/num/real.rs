@@ -2,8 +2,8 @@
 //!
 //! Shapes, shading and the render loop are written once against [`Real`]; `f64` and `f32`
 //! implement it here. Everything a number format must provide is in this one trait, so a
-//! fixed-point type (planned: Q16.16 or wider for FPU-less parts) is added by implementing
-//! it, without touching shapes or shading:
+//! fixed-point type (`super::fixed`) is added by implementing it, without touching shapes
+//! or shading:
 //!
 //! - the four arithmetic operations and comparisons (the operator traits),
 //! - exact conversion from small integers (pixel offsets) and rounding conversion from
@@ -16,7 +16,7 @@
 //!   instead of three), [`Real::unit_vector`] (a fixed-point format cannot hold `v.v` of a
 //!   long vector), and [`Real::MAX_DISTANCE`] and
 //!   [`Real::MIN_RADIUS`], the range of scene sizes a bounded format renders
-//!   ([`crate::Scene::validate`] refuses scenes outside it).
+//!   ([`crate::minray::Scene::validate`] refuses scenes outside it).
 //!
 //! All of it is deterministic: `sqrt` comes from `libm` (correctly rounded on every target;
 //! on Arm hard-float targets the FPU's `VSQRT.F32`, equally correctly rounded),
@@ -26,7 +26,6 @@ use core::fmt::Debug;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use crate::Vec3;
-use crate::hit_strategy::HitStrategy;
 
 /// A number format the renderer can compute in.
 ///
@@ -55,17 +54,18 @@ pub trait Real:
     const ONE: Self;
     /// A short name for reports and errors (`"f64"`, `"f32"`).
     const NAME: &'static str;
-    /// The hit strategy a scene gets unless it asks for another: `f64` keeps the original
-    /// program's arithmetic (and so its bytes), narrower formats need the robust one.
-    const DEFAULT_HIT_STRATEGY: HitStrategy;
+    /// Whether the arithmetic is exactly IEEE 754 binary64 with round-to-nearest, C's
+    /// `double`: true for `f64` alone. Code written for `double` computes the same bits in
+    /// such a format, and nowhere else.
+    const IEEE_BINARY64: bool = false;
     /// The longest distance whose square this format holds. The renderer squares the
     /// distance from every ray origin (the eye, a point of a sphere) to every sphere centre,
-    /// so [`crate::Scene::validate`] refuses a scene whose spheres lie further apart.
+    /// so [`crate::minray::Scene::validate`] refuses a scene whose spheres lie further apart.
     /// Unbounded (`f64::INFINITY`) for the floating-point formats.
     const MAX_DISTANCE: f64 = f64::INFINITY;
     /// The smallest radius of a sphere that starts secondary rays (`kd`, `ks` or `kt` not
     /// zero) this format renders without self-intersection: below it the rounding of
-    /// `|U|^2 - r^2` exceeds what the surface offset moves. [`crate::Scene::validate`]
+    /// `|U|^2 - r^2` exceeds what the surface offset moves. [`crate::minray::Scene::validate`]
     /// refuses smaller ones. Zero for the floating-point formats (whose spacing scales).
     const MIN_RADIUS: f64 = 0.0;
 
@@ -126,13 +126,27 @@ pub trait Real:
 
 /// Wächter and Binder's constants: below `ORIGIN` in magnitude, coordinates are moved by
 /// `FLOAT_SCALE * n` (ULP steps are too small near zero); elsewhere by `INT_SCALE * n` ULPs.
+/// `x^n` by repeated squaring (exact for small `n`, deterministic for all): the Phong
+/// highlight's `(R.E)^n`.
+pub fn powi<R: Real>(mut x: R, mut n: u32) -> R {
+    let mut result = R::ONE;
+    while n > 0 {
+        if n & 1 == 1 {
+            result = result * x;
+        }
+        x = x * x;
+        n >>= 1;
+    }
+    result
+}
+
 const ORIGIN: f64 = 1.0 / 32.0;
 
 impl Real for f64 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
     const NAME: &'static str = "f64";
-    const DEFAULT_HIT_STRATEGY: HitStrategy = HitStrategy::Original;
+    const IEEE_BINARY64: bool = true;
 
     #[inline]
     fn from_f64(value: f64) -> Self {
@@ -207,7 +221,6 @@ impl Real for f32 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
     const NAME: &'static str = "f32";
-    const DEFAULT_HIT_STRATEGY: HitStrategy = HitStrategy::Robust;
 
     #[inline]
     fn from_f64(value: f64) -> Self {
@@ -228,7 +241,7 @@ impl Real for f32 {
         // Arm hard-float targets have the FPU's VSQRT.F32; it and libm are both correctly
         // rounded, so the choice changes speed, not bits (see `hw_sqrt`).
         #[cfg(all(target_arch = "arm", target_abi = "eabihf", not(feature = "libm-sqrt")))]
-        return crate::hw_sqrt::sqrtf(self);
+        return super::hw_sqrt::sqrtf(self);
         #[cfg(not(all(target_arch = "arm", target_abi = "eabihf", not(feature = "libm-sqrt"))))]
         libm::sqrtf(self)
     }

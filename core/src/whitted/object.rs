@@ -1,7 +1,7 @@
 //! A scene object: a shape, where it is, and what it is made of.
 
+use crate::geom::{Aabb, Transform};
 use crate::shapes::{Shape, SurfaceHit};
-use crate::transform::Transform;
 use crate::{Ray, Real};
 
 /// A shape placed in the world with a material.
@@ -58,6 +58,16 @@ impl<R: Real> Object<'_, R> {
                 })
             }
         }
+    }
+
+    /// A box around the object in world coordinates: the shape's box carried through the
+    /// transform (the box of its eight transformed corners); `None` for unbounded shapes.
+    pub fn bounds(&self) -> Option<Aabb<R>> {
+        let local = self.shape.bounds()?;
+        Some(match &self.transform {
+            None => local,
+            Some(t) => local.transformed(t.to_world()),
+        })
     }
 
     /// Whether anything of the object lies on the ray with `t_min < t < t_max`.

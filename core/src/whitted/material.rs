@@ -10,14 +10,14 @@ use crate::{Real, Vec3};
 /// `transmission`.
 ///
 /// ```
-/// use cardray::{PhongMaterial, Vec3};
-/// static CHALK: PhongMaterial<f32> = PhongMaterial::matte(Vec3::new(0.9, 0.9, 0.85));
-/// static GLASS: PhongMaterial<f32> = PhongMaterial::glass(1.5);
+/// use cardray::{whitted, Vec3};
+/// static CHALK: whitted::Material<f32> = whitted::Material::matte(Vec3::new(0.9, 0.9, 0.85));
+/// static GLASS: whitted::Material<f32> = whitted::Material::glass(1.5);
 /// assert_eq!(CHALK.transmission, 0.0);
 /// assert_eq!(GLASS.refractive_index, 1.5);
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PhongMaterial<R> {
+pub struct Material<R> {
     /// The surface colour (RGB, 0..1).
     pub colour: Vec3<R>,
     /// `k_A`: how much of the scene's ambient light the surface returns.
@@ -36,7 +36,7 @@ pub struct PhongMaterial<R> {
     pub refractive_index: R,
 }
 
-impl<R: Real> PhongMaterial<R> {
+impl<R: Real> Material<R> {
     /// A diffuse surface with a little ambient and no highlight.
     pub const fn matte(colour: Vec3<R>) -> Self {
         Self {

@@ -33,27 +33,29 @@
 //!   by [`Scene::validate`]), so its shadow rays are not traced, and a sphere with
 //!   `kd = ks = kt = 0` (minray's lights, and the listing's sky) is just its glow `kl * C`;
 //! - at the last level no secondary ray is made (`trace` would return black for it);
-//! - the shadow test [`ClassicTracer::sees`] answers "is the nearest hit this light?"
+//! - the shadow test [`Tracer::sees`] answers "is the nearest hit this light?"
 //!   without finding the nearest hit, and stops at the first sphere that is in the way.
 //!
 //! Together they took the listing's scene from 4,259 to about 2,680 instructions per pixel
 //! on the Cortex-M4F (128², depth 3, f32; `docs/footprint.md`).
 
-use crate::hit_strategy::HitStrategy;
-use crate::variant::RootRules;
-use crate::whitted::offset_point;
-use crate::{Real, Scene, Sphere, Vec3};
+use super::hit_strategy::HitStrategy;
+use super::scene::Scene;
+use super::sphere::Sphere;
+use super::variant::RootRules;
+use crate::geom::offset_point;
+use crate::{Real, Vec3};
 
 /// Traces rays through a minray scene with one constant set and hit strategy.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct ClassicTracer<'s, R> {
+pub(crate) struct Tracer<'s, R> {
     spheres: &'s [Sphere<R>],
     ambient: Vec3<R>,
     rules: RootRules<R>,
     strategy: HitStrategy,
 }
 
-impl<'s, R: Real> ClassicTracer<'s, R> {
+impl<'s, R: Real> Tracer<'s, R> {
     pub(crate) fn new(scene: &Scene<'s, R>, rules: RootRules<R>, strategy: HitStrategy) -> Self {
         Self {
             spheres: scene.spheres,
@@ -205,17 +207,14 @@ impl<'s, R: Real> ClassicTracer<'s, R> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::sphere::Material;
+    use super::super::variant::Variant;
     use super::*;
-    use crate::{Material, MinrayVariant};
 
     const WHITE: Vec3<f64> = Vec3::new(1.0, 1.0, 1.0);
 
-    fn tracer<'s>(scene: &Scene<'s, f64>) -> ClassicTracer<'s, f64> {
-        ClassicTracer::new(
-            scene,
-            MinrayVariant::Card.root_rules(),
-            HitStrategy::Original,
-        )
+    fn tracer<'s>(scene: &Scene<'s, f64>) -> Tracer<'s, f64> {
+        Tracer::new(scene, Variant::Card.root_rules(), HitStrategy::Original)
     }
 
     /// `sees(l, ...)` must answer exactly "does `intersect` return `l`?", ties included.
@@ -238,9 +237,9 @@ mod tests {
                 .wrapping_add(1);
             R::from_f64((state >> 11) as f64 / (1u64 << 53) as f64 * 24.0 - 12.0)
         };
-        for variant in [MinrayVariant::Card, MinrayVariant::Listing] {
+        for variant in [Variant::Card, Variant::Listing] {
             for strategy in [HitStrategy::Original, HitStrategy::Robust] {
-                let t = ClassicTracer::new(&scene, variant.root_rules(), strategy);
+                let t = Tracer::new(&scene, variant.root_rules(), strategy);
                 for _ in 0..3000 {
                     let origin = Vec3::new(next(), next(), next());
                     let dir = Vec3::new(next(), next(), next()).unit();

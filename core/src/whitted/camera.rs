@@ -1,7 +1,7 @@
 //! Cameras of the lecture's renderer: minray's, a general look-at pinhole, and a thin lens.
 
-use crate::camera::MinrayCamera;
 use crate::error::SceneError;
+use crate::minray;
 use crate::{Ray, Real, Vec3};
 
 /// A camera as a scene describes it. Angles are in degrees, computed once in `f64`.
@@ -52,7 +52,7 @@ impl<R: Real> LookAt<R> {
 /// A camera ready to make rays for one picture size.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum CameraRays<R> {
-    Minray(MinrayCamera<R>),
+    Minray(minray::Camera<R>),
     LookAt {
         eye: Vec3<R>,
         forward: Vec3<R>,
@@ -70,14 +70,14 @@ pub(crate) enum CameraRays<R> {
 impl<R: Real> CameraRays<R> {
     pub(crate) fn new(camera: &Camera<R>, width: u32, height: u32) -> Result<Self, SceneError> {
         match camera {
-            Camera::Minray { aov_degrees } => Ok(Self::Minray(MinrayCamera::new(
+            Camera::Minray { aov_degrees } => Ok(Self::Minray(minray::Camera::new(
                 width,
                 height,
                 *aov_degrees,
             )?)),
             Camera::LookAt(c) => {
                 // Validate the picture size the same way as minray's camera does.
-                MinrayCamera::<R>::new(width, height, 90.0)?;
+                minray::Camera::<R>::new(width, height, 90.0)?;
                 if !(c.vfov_degrees > 0.0 && c.vfov_degrees < 180.0) {
                     return Err(SceneError::AngleOfView(c.vfov_degrees));
                 }

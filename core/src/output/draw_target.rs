@@ -1,4 +1,4 @@
-//! Scanlines into an [embedded-graphics] display: [`DrawTargetSink`] (feature
+//! Scanlines into an [embedded-graphics] display: [`output::DrawTargetSink`] (feature
 //! `embedded-graphics`).
 //!
 //! Display drivers implement `DrawTarget::fill_contiguous` as their fast path: one address
@@ -13,7 +13,7 @@
 //! contents. Other colour types can take part by implementing [`FromRgb8`].
 //!
 //! ```
-//! use cardray::{DrawTargetSink, MinrayVariant, RenderSettings, Renderer, Rgb8, Scene, Sphere, Vec3};
+//! use cardray::{minray, output, Rgb8, Vec3};
 //! use embedded_graphics_core::pixelcolor::Rgb565;
 //! use embedded_graphics_core::prelude::*;
 //! # use core::convert::Infallible;
@@ -30,17 +30,17 @@
 //! # }
 //! # let mut display = Display([Rgb565::BLACK; 160 * 128]);
 //!
-//! static SPHERES: [Sphere<f32>; 2] = [
-//!     Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-//!     Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
+//! static SPHERES: [minray::Sphere<f32>; 2] = [
+//!     minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
+//!     minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
 //! ];
-//! static SCENE: Scene<'static, f32> = Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
+//! static SCENE: minray::Scene<'static, f32> = minray::Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
 //!
 //! // A 160 x 128 display (`display` is any DrawTarget<Color = Rgb565>, e.g. an ST7735 driver).
-//! let settings = RenderSettings { width: 160, height: 128, ..RenderSettings::square::<f32>(0, 3, MinrayVariant::Card) };
+//! let settings = minray::Settings { width: 160, height: 128, ..RenderSettings::square::<f32>(0, 3, minray::Variant::Card) };
 //! let mut row = [Rgb8::default(); 160];
-//! let mut sink = DrawTargetSink::new(&mut display).dithered();
-//! Renderer::new(&SCENE, &settings)?.render(&mut row, &mut sink)?;
+//! let mut sink = output::DrawTargetSink::new(&mut display).dithered();
+//! minray::Renderer::new(&SCENE, &settings)?.render(&mut row, &mut sink)?;
 //! # Ok::<(), Box<dyn core::error::Error>>(())
 //! ```
 //!
@@ -51,7 +51,7 @@ use embedded_graphics_core::geometry::{Point, Size};
 use embedded_graphics_core::pixelcolor::{Rgb565, Rgb888};
 use embedded_graphics_core::primitives::Rectangle;
 
-use crate::sink::{Rgb8, ScanlineSink};
+use super::sink::{Rgb8, ScanlineSink};
 
 /// How a pixel's 8-bit channels are reduced to a display with fewer bits.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

@@ -1,8 +1,14 @@
 //! minray's only primitive: a sphere with its five material coefficients.
 
-use crate::hit_strategy::HitStrategy;
-use crate::variant::RootRules;
+use super::hit_strategy::HitStrategy;
+use super::variant::RootRules;
 use crate::{Real, Vec3};
+
+/// The names of a minray sphere's twelve numbers, in the listing's order; a
+/// [`SceneError`] names a field by its index here.
+pub const SPHERE_FIELDS: [&str; 12] = [
+    "x", "y", "z", "red", "green", "blue", "radius", "kd", "ks", "kt", "kl", "ir",
+];
 
 /// The classic model's material: minray's five numbers.
 ///
@@ -42,17 +48,17 @@ impl<R> Material<R> {
 /// A sphere of minray's scene.
 ///
 /// ```
-/// use cardray::{Material, Sphere, Vec3};
+/// use cardray::{minray, Vec3};
 /// // The listing's glass sphere, as a `static`.
-/// static GLASS: Sphere<f64> = Sphere::new(
+/// static GLASS: minray::Sphere<f64> = minray::Sphere::new(
 ///     Vec3::new(0.0, 6.0, 0.5),
 ///     Vec3::new(1.0, 1.0, 1.0),
 ///     0.9,
-///     Material::new(0.05, 0.2, 0.85, 0.0, 1.7),
+///     minray::Material::new(0.05, 0.2, 0.85, 0.0, 1.7),
 /// );
 /// // The same from minray's row of twelve numbers.
-/// static SAME: Sphere<f64> =
-///     Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]);
+/// static SAME: minray::Sphere<f64> =
+///     minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]);
 /// assert_eq!(GLASS, SAME);
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -137,7 +143,7 @@ impl<R: Real> Sphere<R> {
     /// When there is no real root, `sqrt(...)` is replaced by `rules.no_root`. The near root
     /// is taken if it exceeds `rules.near_root_above`, else the far one. The caller accepts
     /// the result with [`RootRules::accepts`] and `u < tmin`; nothing here rejects it, which
-    /// is what lets the listing's sky quirk through (see [`crate::MinrayVariant`]).
+    /// is what lets the listing's sky quirk through (see [`crate::Variant`]).
     #[inline]
     pub fn minray_root(
         &self,
@@ -189,8 +195,8 @@ impl<R: Real> Sphere<R> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::variant::Variant;
     use super::*;
-    use crate::MinrayVariant;
 
     const UNIT_AT_5: Sphere<f64> = Sphere::new(
         Vec3::new(0.0, 5.0, 0.0),
@@ -199,7 +205,7 @@ mod tests {
         Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
     );
 
-    fn root(s: &Sphere<f64>, o: Vec3<f64>, d: Vec3<f64>, v: MinrayVariant, h: HitStrategy) -> f64 {
+    fn root(s: &Sphere<f64>, o: Vec3<f64>, d: Vec3<f64>, v: Variant, h: HitStrategy) -> f64 {
         s.minray_root(o, d, &v.root_rules(), h)
     }
 
@@ -207,7 +213,7 @@ mod tests {
     fn front_sphere_gives_the_near_root_in_both_strategies() {
         let (o, d) = (Vec3::ZERO, Vec3::new(0.0, 1.0, 0.0));
         for h in [HitStrategy::Original, HitStrategy::Robust] {
-            assert_eq!(root(&UNIT_AT_5, o, d, MinrayVariant::Card, h), 4.0);
+            assert_eq!(root(&UNIT_AT_5, o, d, Variant::Card, h), 4.0);
         }
     }
 
@@ -215,7 +221,7 @@ mod tests {
     fn origin_inside_gives_the_far_root() {
         let (o, d) = (Vec3::new(0.0, 5.0, 0.0), Vec3::new(0.0, 0.0, 1.0));
         for h in [HitStrategy::Original, HitStrategy::Robust] {
-            assert_eq!(root(&UNIT_AT_5, o, d, MinrayVariant::Card, h), 1.0);
+            assert_eq!(root(&UNIT_AT_5, o, d, Variant::Card, h), 1.0);
         }
     }
 
@@ -224,7 +230,7 @@ mod tests {
         // Ray along y at height z = 0.6: enters at y = 5 - 0.8.
         let (o, d) = (Vec3::new(0.0, 0.0, 0.6), Vec3::new(0.0, 1.0, 0.0));
         for h in [HitStrategy::Original, HitStrategy::Robust] {
-            let u = root(&UNIT_AT_5, o, d, MinrayVariant::Listing, h);
+            let u = root(&UNIT_AT_5, o, d, Variant::Listing, h);
             assert!((u - 4.2).abs() < 1e-14, "{h:?}: {u}");
         }
     }
@@ -234,9 +240,9 @@ mod tests {
         // Missing a sphere ahead: b - u with u = no_root is negative, so b + no_root results;
         // the caller rejects it against the initial tmin (card) ...
         let (o, d) = (Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0));
-        let card = root(&UNIT_AT_5, o, d, MinrayVariant::Card, HitStrategy::Original);
+        let card = root(&UNIT_AT_5, o, d, Variant::Card, HitStrategy::Original);
         assert_eq!(card, 1e31);
-        assert!(card >= MinrayVariant::Card.root_rules::<f64>().initial_tmin);
+        assert!(card >= Variant::Card.root_rules::<f64>().initial_tmin);
         // ... and behind the ray, the listing's far "root" b + 10000 is below tmin: the sky.
         let away = Vec3::new(0.0, -1.0, 0.0);
         for h in [HitStrategy::Original, HitStrategy::Robust] {
@@ -244,7 +250,7 @@ mod tests {
                 &UNIT_AT_5,
                 Vec3::new(0.0, 0.0, 3.0),
                 away,
-                MinrayVariant::Listing,
+                Variant::Listing,
                 h,
             );
             assert_eq!(u, 10000.0 - 5.0);
@@ -254,7 +260,7 @@ mod tests {
     #[test]
     fn tangent_ray_counts_as_no_root() {
         let (o, d) = (Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 1.0, 0.0));
-        let u = root(&UNIT_AT_5, o, d, MinrayVariant::Card, HitStrategy::Original);
+        let u = root(&UNIT_AT_5, o, d, Variant::Card, HitStrategy::Original);
         assert_eq!(u, 5.0 + 1e31);
     }
 
@@ -268,7 +274,7 @@ mod tests {
             1.0,
             Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
         );
-        let rules = MinrayVariant::Card.root_rules::<f32>();
+        let rules = Variant::Card.root_rules::<f32>();
         let (mut naive_wrong, mut robust_wrong) = (0, 0);
         for i in 0..200 {
             let z = -1.5 + 3.0 * (i as f32 + 0.5) / 200.0;

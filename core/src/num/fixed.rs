@@ -60,7 +60,6 @@
 use core::fmt;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::hit_strategy::HitStrategy;
 use crate::{Real, Vec3};
 
 /// `atan(2^-i)` in units of 2^-32, for the CORDIC rotations of [`Real::sin_cos`].
@@ -323,7 +322,7 @@ macro_rules! fixed_format {
         }
 
         #[cfg(feature = "fast-math")]
-        impl crate::fast_math::FastMath for $name {
+        impl super::fast::FastMath for $name {
             const FAST_NAME: &'static str = concat!("fast ", $label);
 
             fn fast_sqrt(self, newton: u32) -> Self {
@@ -470,8 +469,7 @@ macro_rules! fixed_format {
             const ZERO: Self = Self(0);
             const ONE: Self = Self(Self::ONE_RAW);
             const NAME: &'static str = $label;
-            const DEFAULT_HIT_STRATEGY: HitStrategy = HitStrategy::Robust;
-            const MAX_DISTANCE: f64 = $max_distance;
+                    const MAX_DISTANCE: f64 = $max_distance;
             const MIN_RADIUS: f64 = $min_radius;
 
             #[inline]
@@ -659,7 +657,6 @@ fixed_format!(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::MinrayVariant;
 
     type Q = Q16_16;
 
@@ -760,39 +757,6 @@ mod tests {
                 );
             }
         }
-    }
-
-    #[test]
-    fn sentinels_keep_their_order() {
-        // The card: tmin = 1e30 and "no root" = 1e31 both saturate to +inf, and a miss
-        // (b + inf) is still not below tmin, for a sphere ahead or behind.
-        let card = MinrayVariant::Card.root_rules::<Q>();
-        assert_eq!(
-            (card.initial_tmin, card.no_root),
-            (Q::INFINITY, Q::INFINITY)
-        );
-        for b in [-150.0, -1.0, 0.0, 1.0, 150.0] {
-            let far = q(b) + card.no_root;
-            let near = q(b) - card.no_root;
-            assert!(far >= card.initial_tmin, "b = {b}");
-            assert!(near <= card.near_root_above);
-        }
-        // The listing's 10000 is finite, so its sky quirk (b + 10000 < 10000 behind the
-        // ray) is reproduced exactly, and a sphere ahead still misses.
-        let listing = MinrayVariant::Listing.root_rules::<Q>();
-        assert_eq!(listing.no_root.to_f64(), 10000.0);
-        assert!(q(-5.0) + listing.no_root < listing.initial_tmin);
-        assert!(q(5.0) + listing.no_root >= listing.initial_tmin);
-        // The epsilons become whole LSBs.
-        assert_eq!(listing.accept_from.to_bits(), 1); // 1e-5 = 0.66 LSB
-        assert_eq!(card.accept_from.to_bits(), 0);
-        assert_eq!(
-            MinrayVariant::Card
-                .root_rules::<Q32_32>()
-                .accept_from
-                .to_bits(),
-            429
-        );
     }
 
     #[test]

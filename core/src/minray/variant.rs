@@ -17,10 +17,10 @@ use crate::Real;
 /// as hit about 10000 units away. The listing's two big lights sit behind the camera, so
 /// every pixel that misses the scene "hits" a light and shows its colour instead of the
 /// ambient grey: the background of the listing's picture is this quirk. The card's values
-/// (`1e31 > 1e30`) cannot produce it. A faithful port reproduces it; [`MinrayVariant::Card`]
+/// (`1e31 > 1e30`) cannot produce it. A faithful port reproduces it; [`Variant::Card`]
 /// is the one to use for pictures that should have a background.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub enum MinrayVariant {
+pub enum Variant {
     /// The 1987 business card's constants (Heckbert's `test1.ap` was made with them).
     Card,
     /// The lecture notes' listing, including its sky quirk.
@@ -28,7 +28,7 @@ pub enum MinrayVariant {
     Listing,
 }
 
-impl MinrayVariant {
+impl Variant {
     /// The variant's name as the command line spells it.
     pub const fn name(self) -> &'static str {
         match self {
@@ -82,5 +82,45 @@ impl<R: Real> RootRules<R> {
         } else {
             u > self.accept_from
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Q16_16 as Q, Q32_32};
+
+    fn q(v: f64) -> Q {
+        Q::from_f64(v)
+    }
+
+    #[test]
+    fn sentinels_keep_their_order() {
+        // The card: tmin = 1e30 and "no root" = 1e31 both saturate to +inf, and a miss
+        // (b + inf) is still not below tmin, for a sphere ahead or behind.
+        let card = Variant::Card.root_rules::<Q>();
+        assert_eq!(
+            (card.initial_tmin, card.no_root),
+            (Q::INFINITY, Q::INFINITY)
+        );
+        for b in [-150.0, -1.0, 0.0, 1.0, 150.0] {
+            let far = q(b) + card.no_root;
+            let near = q(b) - card.no_root;
+            assert!(far >= card.initial_tmin, "b = {b}");
+            assert!(near <= card.near_root_above);
+        }
+        // The listing's 10000 is finite, so its sky quirk (b + 10000 < 10000 behind the
+        // ray) is reproduced exactly, and a sphere ahead still misses.
+        let listing = Variant::Listing.root_rules::<Q>();
+        assert_eq!(listing.no_root.to_f64(), 10000.0);
+        assert!(q(-5.0) + listing.no_root < listing.initial_tmin);
+        assert!(q(5.0) + listing.no_root >= listing.initial_tmin);
+        // The epsilons become whole LSBs.
+        assert_eq!(listing.accept_from.to_bits(), 1); // 1e-5 = 0.66 LSB
+        assert_eq!(card.accept_from.to_bits(), 0);
+        assert_eq!(
+            Variant::Card.root_rules::<Q32_32>().accept_from.to_bits(),
+            429
+        );
     }
 }

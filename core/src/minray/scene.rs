@@ -1,17 +1,18 @@
 //! A minray scene: spheres in a borrowed array, an ambient colour and an angle of view.
 
+use super::sphere::Sphere;
 use crate::error::SceneError;
-use crate::{Real, Sphere, Vec3};
+use crate::{Real, Vec3};
 
 /// A minray scene. It borrows its spheres, so a scene can live in flash:
 ///
 /// ```
-/// use cardray::{Scene, Sphere, Vec3};
-/// static SPHERES: [Sphere<f32>; 2] = [
-///     Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-///     Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
+/// use cardray::{minray, Vec3};
+/// static SPHERES: [minray::Sphere<f32>; 2] = [
+///     minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
+///     minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
 /// ];
-/// static SCENE: Scene<'static, f32> = Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
+/// static SCENE: minray::Scene<'static, f32> = minray::Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
 /// assert_eq!(SCENE.validate(), Ok(()));
 /// ```
 ///
@@ -59,17 +60,17 @@ impl<R: Real> Scene<'_, R> {
 }
 
 impl<R: Real> Scene<'_, R> {
-    /// Whether this scene renders in the number format `T`: [`Scene::validate`], then `T`'s
+    /// Whether this scene renders in the number format `T`: [`minray::Scene::validate`], then `T`'s
     /// range. Call it on the `f64` scene before converting it, so an error names the true
     /// figures rather than saturated ones:
     ///
     /// ```
-    /// use cardray::{Q16_16, Scene, SceneError, Sphere, Vec3};
+    /// use cardray::{minray, Q16_16, SceneError, Vec3};
     /// let far = [
-    ///     Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-    ///     Sphere::from_minray([300., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
+    ///     minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
+    ///     minray::Sphere::from_minray([300., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
     /// ];
-    /// let scene = Scene::new(&far, Vec3::new(0.02, 0.02, 0.02), 25.0);
+    /// let scene = minray::Scene::new(&far, Vec3::new(0.02, 0.02, 0.02), 25.0);
     /// assert_eq!(scene.check_range::<f32>(), Ok(()));
     /// let error = scene.check_range::<Q16_16>().unwrap_err();
     /// assert!(matches!(error, SceneError::FormatRange { sphere: 1, too_small: false, .. }));
@@ -192,13 +193,13 @@ fn validate_sphere<R: Real>(index: usize, s: &Sphere<R>) -> Result<(), SceneErro
 
 /// A fixed-capacity list of spheres for scenes built at run time without a heap (read from
 /// a serial line, an SD card or a parsed file). The capacity `N` is part of the type, so the
-/// memory it takes is visible: `N * size_of::<Sphere<R>>()` bytes.
+/// memory it takes is visible: `N * size_of::<minray::Sphere<R>>()` bytes.
 ///
 /// ```
-/// use cardray::{Scene, Sphere, SphereBuffer, Vec3};
-/// let mut spheres = SphereBuffer::<f64, 2>::new();
-/// spheres.push(Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]))?;
-/// let scene = Scene::new(spheres.as_slice(), Vec3::new(0.02, 0.02, 0.02), 25.0);
+/// use cardray::{minray, Vec3};
+/// let mut spheres = minray::SphereBuffer::<f64, 2>::new();
+/// spheres.push(minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]))?;
+/// let scene = minray::Scene::new(spheres.as_slice(), Vec3::new(0.02, 0.02, 0.02), 25.0);
 /// assert_eq!(scene.spheres.len(), 1);
 /// # Ok::<(), cardray::SceneError>(())
 /// ```
@@ -240,8 +241,8 @@ impl<R, const N: usize> SphereBuffer<R, N> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::sphere::Material;
     use super::*;
-    use crate::Material;
 
     const GOOD: Sphere<f64> =
         Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]);

@@ -1,30 +1,30 @@
 //! Rendering a [`World`]: camera rays per pixel by the chosen [`Sampling`], averaged.
 
+use super::camera::CameraRays;
+use super::sampling::{PixelRng, Sampling, colour_difference};
+use super::tracer::Tracer;
+use super::world::{Settings, World};
 use crate::error::{RenderError, SceneError};
-use crate::look_at::CameraRays;
-use crate::render::{MAX_DEPTH, PixelRenderer, RenderStats, render_rows};
-use crate::sampling::{PixelRng, Sampling, colour_difference};
-use crate::sink::{Rgb8, ScanlineSink};
-use crate::whitted::WhittedTracer;
-use crate::world::{World, WorldSettings};
+use crate::output::{Rgb8, ScanlineSink};
+use crate::pipeline::{MAX_DEPTH, PixelRenderer, RenderStats, render_rows};
 use crate::{Real, Vec3};
 
 /// A world ready to render: checked, camera prepared.
 ///
 /// Every pixel's random numbers depend only on the seed and the pixel's coordinates, so
-/// [`WorldRenderer::radiance`] may be called in any order, from any number of threads, and
+/// [`Renderer::radiance`] may be called in any order, from any number of threads, and
 /// gives the same bytes.
 #[derive(Clone, Copy, Debug)]
-pub struct WorldRenderer<'w, R> {
-    tracer: WhittedTracer<'w, R>,
+pub struct Renderer<'w, R> {
+    tracer: Tracer<'w, R>,
     camera: CameraRays<R>,
-    settings: WorldSettings,
+    settings: Settings,
     threshold: R,
 }
 
-impl<'w, R: Real> WorldRenderer<'w, R> {
+impl<'w, R: Real> Renderer<'w, R> {
     /// Checks the world and settings and prepares the camera.
-    pub fn new(world: &World<'w, R>, settings: &WorldSettings) -> Result<Self, SceneError> {
+    pub fn new(world: &World<'w, R>, settings: &Settings) -> Result<Self, SceneError> {
         world.validate()?;
         settings.sampling.validate()?;
         if settings.depth > MAX_DEPTH {
@@ -39,7 +39,7 @@ impl<'w, R: Real> WorldRenderer<'w, R> {
             _ => R::ZERO,
         };
         Ok(Self {
-            tracer: WhittedTracer::new(world),
+            tracer: Tracer::new(world),
             camera,
             settings: *settings,
             threshold,
@@ -169,7 +169,7 @@ impl<'w, R: Real> WorldRenderer<'w, R> {
     }
 }
 
-impl<R: Real> PixelRenderer for WorldRenderer<'_, R> {
+impl<R: Real> PixelRenderer for Renderer<'_, R> {
     fn width(&self) -> u32 {
         self.settings.width
     }

@@ -1,12 +1,9 @@
 //! minray's camera: the eye at the origin looking along +y, with z up.
 
 use crate::error::SceneError;
-use crate::exact_tan::tan_correctly_rounded;
+use crate::num::tan_correctly_rounded;
+use crate::pipeline::check_size;
 use crate::{Real, Vec3};
-
-/// The largest picture side the renderer accepts (pixel offsets must stay exact in every
-/// number format, and `f32` holds integers exactly only below 2^24).
-pub const MAX_SIDE: u32 = 65_535;
 
 /// minray's pinhole camera.
 ///
@@ -18,20 +15,20 @@ pub const MAX_SIDE: u32 = 65_535;
 /// the width.
 ///
 /// ```
-/// use cardray::{MinrayCamera, Vec3};
-/// let camera = MinrayCamera::<f64>::new(32, 32, 90.0)?;
+/// use cardray::{minray, Vec3};
+/// let camera = minray::Camera::<f64>::new(32, 32, 90.0)?;
 /// // The centre pixel of an even-sized picture looks straight ahead.
 /// assert_eq!(camera.ray_direction(16, 16), Vec3::new(0.0, 1.0, 0.0));
 /// # Ok::<(), cardray::SceneError>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MinrayCamera<R> {
+pub struct Camera<R> {
     half_width: i32,
     half_height: i32,
     focal: R,
 }
 
-impl<R: Real> MinrayCamera<R> {
+impl<R: Real> Camera<R> {
     /// The camera for a `width x height` picture with horizontal angle of view `aov_degrees`
     /// (strictly between 0 and 180).
     ///
@@ -62,15 +59,15 @@ impl<R: Real> MinrayCamera<R> {
     }
 
     /// The camera for a `width x height` picture whose focal length (the distance from the
-    /// eye to the picture plane, in pixels) is known beforehand: [`MinrayCamera::new`]'s value
+    /// eye to the picture plane, in pixels) is known beforehand: [`Camera::new`]'s value
     /// for the same picture, computed elsewhere (`cardray bake` writes it as `FOCAL_LENGTH`).
     /// Firmware that starts from it carries no `f64` arithmetic and no `tan`, several KB of
     /// flash on parts without a double-precision FPU, and renders the same bytes.
     ///
     /// ```
-    /// use cardray::MinrayCamera;
-    /// let computed = MinrayCamera::<f32>::new(128, 96, 25.0)?;
-    /// let given = MinrayCamera::with_focal_length(128, 96, computed.focal_length())?;
+    /// use cardray::minray;
+    /// let computed = minray::Camera::<f32>::new(128, 96, 25.0)?;
+    /// let given = minray::Camera::with_focal_length(128, 96, computed.focal_length())?;
     /// assert_eq!(given, computed);
     /// # Ok::<(), cardray::SceneError>(())
     /// ```
@@ -96,7 +93,7 @@ impl<R: Real> MinrayCamera<R> {
 
     /// The unit direction of the ray through the point `(x + sx, y + sy)` of the picture,
     /// `sx, sy` in `[0, 1)`. At the pixel centre (`sx = sy = 0.5`) this is exactly
-    /// [`MinrayCamera::ray_direction`]: the offsets `sx - 0.5` are then exactly zero.
+    /// [`Camera::ray_direction`]: the offsets `sx - 0.5` are then exactly zero.
     #[inline]
     pub fn ray_direction_at(&self, x: u32, y: u32, sx: R, sy: R) -> Vec3<R> {
         let half = R::from_f64(0.5);
@@ -122,21 +119,6 @@ impl<R: Real> MinrayCamera<R> {
     }
 }
 
-/// Both sides at least 1 and at most [`MAX_SIDE`].
-fn check_size(width: u32, height: u32) -> Result<(), SceneError> {
-    if width == 0 || height == 0 {
-        return Err(SceneError::EmptyPicture { width, height });
-    }
-    if width > MAX_SIDE || height > MAX_SIDE {
-        return Err(SceneError::PictureTooLarge {
-            width,
-            height,
-            max: MAX_SIDE,
-        });
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -144,14 +126,14 @@ mod tests {
     #[test]
     fn listing_camera_matches_the_c_expression() {
         // d/2/tan(25/114.5915590261) for d = 512, with the correctly rounded tan.
-        let camera = MinrayCamera::<f64>::new(512, 512, 25.0).unwrap();
+        let camera = Camera::<f64>::new(512, 512, 25.0).unwrap();
         let expected = 256.0 / libm::tan(25.0 / 114.591_559_026_1);
         assert!((camera.focal_length() - expected).abs() <= 1e-12 * expected);
     }
 
     #[test]
     fn corners_and_odd_sizes() {
-        let camera = MinrayCamera::<f64>::new(5, 3, 90.0).unwrap();
+        let camera = Camera::<f64>::new(5, 3, 90.0).unwrap();
         // 5/2 = 2 and 3/2 = 1: the top-left pixel looks at (-2, f, 1), the bottom-right at
         // (2, f, -1). f = 2 / tan(45 degrees) but for the listing's 114.5915590261, which is
         // 360/pi to 10 decimals only.
@@ -171,17 +153,17 @@ mod tests {
 
     #[test]
     fn a_given_focal_length_is_checked_and_kept() {
-        let computed = MinrayCamera::<f64>::new(512, 512, 25.0).unwrap();
+        let computed = Camera::<f64>::new(512, 512, 25.0).unwrap();
         let f = computed.focal_length();
-        assert_eq!(MinrayCamera::with_focal_length(512, 512, f), Ok(computed));
+        assert_eq!(Camera::with_focal_length(512, 512, f), Ok(computed));
         for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
             assert!(matches!(
-                MinrayCamera::with_focal_length(512, 512, bad),
+                Camera::with_focal_length(512, 512, bad),
                 Err(SceneError::Camera(_))
             ));
         }
         assert!(matches!(
-            MinrayCamera::with_focal_length(0, 512, f),
+            Camera::with_focal_length(0, 512, f),
             Err(SceneError::EmptyPicture { .. })
         ));
     }
@@ -189,7 +171,7 @@ mod tests {
     #[test]
     fn coordinates_outside_the_picture_do_not_panic() {
         // Differences that overflow i32 wrap (overflow checks are on in test builds).
-        let camera = MinrayCamera::<f32>::new(8, 8, 25.0).unwrap();
+        let camera = Camera::<f32>::new(8, 8, 25.0).unwrap();
         for (x, y) in [(u32::MAX, u32::MAX), (1 << 31, 0), (0, 1 << 31)] {
             let _ = camera.ray_direction(x, y);
         }
@@ -198,19 +180,19 @@ mod tests {
     #[test]
     fn bad_pictures_are_errors() {
         assert_eq!(
-            MinrayCamera::<f32>::new(0, 4, 25.0),
+            Camera::<f32>::new(0, 4, 25.0),
             Err(SceneError::EmptyPicture {
                 width: 0,
                 height: 4
             })
         );
         assert!(matches!(
-            MinrayCamera::<f32>::new(4, 70_000, 25.0),
+            Camera::<f32>::new(4, 70_000, 25.0),
             Err(SceneError::PictureTooLarge { .. })
         ));
         for aov in [0.0, 180.0, -5.0, f64::NAN, f64::INFINITY] {
             assert!(matches!(
-                MinrayCamera::<f64>::new(4, 4, aov),
+                Camera::<f64>::new(4, 4, aov),
                 Err(SceneError::AngleOfView(_))
             ));
         }

@@ -71,9 +71,9 @@ impl core::error::Error for TransformError {}
 /// A local-to-world transform with its inverse and normal matrix.
 ///
 /// ```
-/// use cardray::{Transform, Vec3};
+/// use cardray::{geom, Vec3};
 /// // The lecture's example: a cylinder scaled by 5 in x and z and by 2 in y.
-/// const SCALE: Transform<f64> = match Transform::<f64>::try_from_rows([
+/// const SCALE: geom::Transform<f64> = match geom::Transform::<f64>::try_from_rows([
 ///     [5.0, 0.0, 0.0, 0.0],
 ///     [0.0, 2.0, 0.0, 0.0],
 ///     [0.0, 0.0, 5.0, 0.0],

@@ -1,20 +1,18 @@
-//! The render loop: every pixel of a row, then the row to the sink.
+//! minray's renderer: settings checked once, then one camera ray a pixel.
 
-use crate::camera::MinrayCamera;
-use crate::classic::ClassicTracer;
+use super::camera::Camera;
+use super::hit_strategy::HitStrategy;
+use super::scene::Scene;
+use super::tracer::Tracer;
+use super::variant::Variant;
 use crate::error::{RenderError, SceneError};
-use crate::hit_strategy::HitStrategy;
-use crate::sink::{Rgb8, ScanlineSink};
-use crate::variant::MinrayVariant;
-use crate::{Real, Scene, Vec3};
-
-/// The deepest recursion the renderer accepts. Each level of [`RenderSettings::depth`]
-/// costs one frame of `trace` on the stack, so this bounds the stack a render can take.
-pub const MAX_DEPTH: u32 = 16;
+use crate::output::{Rgb8, ScanlineSink};
+use crate::pipeline::{MAX_DEPTH, PixelRenderer, render_rows};
+use crate::{Real, Vec3};
 
 /// How to render a scene: picture size, recursion depth and the model's arithmetic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct RenderSettings {
+pub struct Settings {
     /// Picture width in pixels.
     pub width: u32,
     /// Picture height in pixels.
@@ -22,75 +20,30 @@ pub struct RenderSettings {
     /// minray's `DEPTH`: 0 renders black, 1 primary rays only, each more one more bounce.
     pub depth: u32,
     /// Which constant set the classic model uses.
-    pub variant: MinrayVariant,
+    pub variant: Variant,
     /// How hit tests and secondary-ray origins are computed.
     pub hit_strategy: HitStrategy,
 }
 
-impl RenderSettings {
+impl Settings {
     /// A square picture with the given depth and constant set, and the hit strategy that
-    /// suits the number format `R` ([`Real::DEFAULT_HIT_STRATEGY`]).
-    pub const fn square<R: Real>(size: u32, depth: u32, variant: MinrayVariant) -> Self {
+    /// suits the number format `R` ([`HitStrategy::default_for`]).
+    pub const fn square<R: Real>(size: u32, depth: u32, variant: Variant) -> Self {
         Self {
             width: size,
             height: size,
             depth,
             variant,
-            hit_strategy: R::DEFAULT_HIT_STRATEGY,
+            hit_strategy: HitStrategy::default_for::<R>(),
         }
     }
-}
-
-/// Anything that renders a picture pixel by pixel: minray's [`Renderer`] and the lecture's
-/// [`crate::WorldRenderer`]. [`render_rows`] turns one into scanlines.
-pub trait PixelRenderer {
-    /// Picture width.
-    fn width(&self) -> u32;
-    /// Picture height.
-    fn height(&self) -> u32;
-    /// Pixel `(x, y)` and how many camera rays it took.
-    fn pixel_and_samples(&self, x: u32, y: u32) -> (Rgb8, u32);
-}
-
-/// What a render cost.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct RenderStats {
-    /// Pixels rendered.
-    pub pixels: u64,
-    /// Camera rays traced (equal to `pixels` with one ray per pixel).
-    pub samples: u64,
-}
-
-/// Renders every row of `source` top to bottom into `sink`, using `row` (at least the
-/// picture width long) as the only pixel memory.
-pub fn render_rows<P: PixelRenderer + ?Sized, S: ScanlineSink + ?Sized>(
-    source: &P,
-    row: &mut [Rgb8],
-    sink: &mut S,
-) -> Result<RenderStats, RenderError<S::Error>> {
-    let width = source.width();
-    let len = row.len();
-    let row = row
-        .get_mut(..width as usize)
-        .ok_or(SceneError::RowBufferTooShort { width, len })?;
-    let mut stats = RenderStats::default();
-    for y in 0..source.height() {
-        for (x, pixel) in (0..width).zip(row.iter_mut()) {
-            let (p, n) = source.pixel_and_samples(x, y);
-            *pixel = p;
-            stats.samples += u64::from(n);
-        }
-        stats.pixels += u64::from(width);
-        sink.write_scanline(y, row)
-            .map_err(|error| RenderError::Sink { row: y, error })?;
-    }
-    Ok(stats)
 }
 
 /// A scene ready to render: settings checked, camera and constants computed once.
 ///
 /// ```
-/// use cardray::{FnSink, MinrayVariant, RenderSettings, Renderer, Rgb8, Scene, Sphere, Vec3};
+/// use cardray::minray::{Renderer, Scene, Settings, Sphere, Variant};
+/// use cardray::{FnSink, Rgb8, Vec3};
 ///
 /// static SPHERES: [Sphere<f32>; 2] = [
 ///     Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
@@ -98,7 +51,7 @@ pub fn render_rows<P: PixelRenderer + ?Sized, S: ScanlineSink + ?Sized>(
 /// ];
 /// static SCENE: Scene<'static, f32> = Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
 ///
-/// let settings = RenderSettings::square::<f32>(16, 3, MinrayVariant::Card);
+/// let settings = Settings::square::<f32>(16, 3, Variant::Card);
 /// let renderer = Renderer::new(&SCENE, &settings)?;
 /// let mut row = [Rgb8::default(); 16]; // one row of RAM is all the renderer needs
 /// let mut checksum = 0u32;
@@ -111,8 +64,8 @@ pub fn render_rows<P: PixelRenderer + ?Sized, S: ScanlineSink + ?Sized>(
 /// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Renderer<'s, R> {
-    tracer: ClassicTracer<'s, R>,
-    camera: MinrayCamera<R>,
+    tracer: Tracer<'s, R>,
+    camera: Camera<R>,
     width: u32,
     height: u32,
     depth: u32,
@@ -120,29 +73,29 @@ pub struct Renderer<'s, R> {
 
 impl<'s, R: Real> Renderer<'s, R> {
     /// Checks the scene and settings and prepares the camera.
-    pub fn new(scene: &Scene<'s, R>, settings: &RenderSettings) -> Result<Self, SceneError> {
+    pub fn new(scene: &Scene<'s, R>, settings: &Settings) -> Result<Self, SceneError> {
         Self::checked(scene, settings, || {
-            MinrayCamera::new(settings.width, settings.height, scene.aov_degrees)
+            Camera::new(settings.width, settings.height, scene.aov_degrees)
         })
     }
 
     /// [`Renderer::new`] with the camera's focal length given rather than computed from the
-    /// scene's angle of view (see [`MinrayCamera::with_focal_length`]): what firmware uses
+    /// scene's angle of view (see [`Camera::with_focal_length`]): what firmware uses
     /// with the `FOCAL_LENGTH` that `cardray bake` writes, to leave the `f64` `tan` out.
     pub fn with_focal_length(
         scene: &Scene<'s, R>,
-        settings: &RenderSettings,
+        settings: &Settings,
         focal: R,
     ) -> Result<Self, SceneError> {
         Self::checked(scene, settings, || {
-            MinrayCamera::with_focal_length(settings.width, settings.height, focal)
+            Camera::with_focal_length(settings.width, settings.height, focal)
         })
     }
 
     fn checked(
         scene: &Scene<'s, R>,
-        settings: &RenderSettings,
-        camera: impl FnOnce() -> Result<MinrayCamera<R>, SceneError>,
+        settings: &Settings,
+        camera: impl FnOnce() -> Result<Camera<R>, SceneError>,
     ) -> Result<Self, SceneError> {
         scene.validate()?;
         if settings.depth > MAX_DEPTH {
@@ -153,7 +106,7 @@ impl<'s, R: Real> Renderer<'s, R> {
         }
         let camera = camera()?;
         Ok(Self {
-            tracer: ClassicTracer::new(scene, settings.variant.root_rules(), settings.hit_strategy),
+            tracer: Tracer::new(scene, settings.variant.root_rules(), settings.hit_strategy),
             camera,
             width: settings.width,
             height: settings.height,
@@ -232,7 +185,7 @@ impl<R: Real> PixelRenderer for Renderer<'_, R> {
 /// Shorthand for [`Renderer::new`] followed by [`Renderer::render`].
 pub fn render<R: Real, S: ScanlineSink + ?Sized>(
     scene: &Scene<'_, R>,
-    settings: &RenderSettings,
+    settings: &Settings,
     row: &mut [Rgb8],
     sink: &mut S,
 ) -> Result<(), RenderError<S::Error>> {
@@ -241,8 +194,9 @@ pub fn render<R: Real, S: ScanlineSink + ?Sized>(
 
 #[cfg(test)]
 mod tests {
+    use super::super::sphere::Sphere;
     use super::*;
-    use crate::{FnSink, Sphere};
+    use crate::FnSink;
 
     static SPHERES: [Sphere<f64>; 2] = [
         Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
@@ -252,7 +206,7 @@ mod tests {
 
     #[test]
     fn sink_error_stops_the_render_at_that_row() {
-        let settings = RenderSettings::square::<f64>(8, 2, MinrayVariant::Card);
+        let settings = Settings::square::<f64>(8, 2, Variant::Card);
         let mut row = [Rgb8::default(); 8];
         let mut rows_seen = 0;
         let result = render(
@@ -276,7 +230,7 @@ mod tests {
 
     #[test]
     fn short_row_buffer_and_deep_recursion_are_errors() {
-        let settings = RenderSettings::square::<f64>(8, 2, MinrayVariant::Card);
+        let settings = Settings::square::<f64>(8, 2, Variant::Card);
         let mut row = [Rgb8::default(); 7];
         let mut sink = FnSink(|_: u32, _: &[Rgb8]| Ok::<(), ()>(()));
         assert_eq!(
@@ -286,7 +240,7 @@ mod tests {
                 len: 7
             }))
         );
-        let deep = RenderSettings {
+        let deep = Settings {
             depth: MAX_DEPTH + 1,
             ..settings
         };
@@ -298,10 +252,10 @@ mod tests {
 
     #[test]
     fn rows_arrive_in_order_with_the_picture_width() {
-        let settings = RenderSettings {
+        let settings = Settings {
             width: 5,
             height: 3,
-            ..RenderSettings::square::<f64>(0, 3, MinrayVariant::Listing)
+            ..Settings::square::<f64>(0, 3, Variant::Listing)
         };
         let mut row = [Rgb8::default(); 9];
         let mut seen = [0u32; 3];
@@ -323,7 +277,7 @@ mod tests {
 
     #[test]
     fn pixel_order_does_not_matter() {
-        let settings = RenderSettings::square::<f64>(6, 3, MinrayVariant::Card);
+        let settings = Settings::square::<f64>(6, 3, Variant::Card);
         let renderer = Renderer::new(&SCENE, &settings).unwrap();
         let mut row = [Rgb8::default(); 6];
         renderer.render_row(4, &mut row).unwrap();

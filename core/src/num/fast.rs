@@ -29,7 +29,7 @@
 //! why `Fast<f64>` starts one step ahead: from micromath's 3.4 %, three steps stop at
 //! 3e-11 and `primitives.toml` came out at 20.8 dB, `whitted.toml` at 13.1 dB against exact
 //! maths; from 0.17 % they are identical, `transforms.toml` within one level (80 dB). The choice is independent of the number format. Every `Fast<T, N>` uses
-//! [`HitStrategy::Robust`]. Everything stays deterministic (IEEE operations and bit
+//! [`crate::minray::HitStrategy::Robust`]. Everything stays deterministic (IEEE operations and bit
 //! manipulations, or integer code).
 //!
 //! Available with the `fast-math` feature (which brings in `micromath`).
@@ -39,7 +39,6 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 
 use micromath::F32Ext;
 
-use crate::hit_strategy::HitStrategy;
 use crate::{Real, Vec3};
 
 /// The approximations a format provides for [`Fast`]. Implemented for `f32`, `f64`,
@@ -207,7 +206,6 @@ impl<T: FastMath, const N: u32> Real for Fast<T, N> {
     const ZERO: Self = Self(T::ZERO);
     const ONE: Self = Self(T::ONE);
     const NAME: &'static str = T::FAST_NAME;
-    const DEFAULT_HIT_STRATEGY: HitStrategy = HitStrategy::Robust;
     const MAX_DISTANCE: f64 = T::MAX_DISTANCE;
     const MIN_RADIUS: f64 = T::MIN_RADIUS;
 

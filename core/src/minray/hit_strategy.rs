@@ -1,5 +1,7 @@
 //! How a ray/sphere test computes its roots and where secondary rays start.
 
+use crate::Real;
+
 /// The arithmetic of hit tests and secondary-ray origins.
 ///
 /// minray's own arithmetic is exact enough in `f64` and is kept there so the picture equals
@@ -22,6 +24,17 @@ pub enum HitStrategy {
 }
 
 impl HitStrategy {
+    /// The strategy a scene gets unless it asks for another: the original arithmetic where
+    /// the format is C's `double` ([`Real::IEEE_BINARY64`], so the bytes are the original
+    /// program's), the robust one in every other format.
+    pub const fn default_for<R: Real>() -> Self {
+        if R::IEEE_BINARY64 {
+            Self::Original
+        } else {
+            Self::Robust
+        }
+    }
+
     /// The strategy's name as the command line spells it.
     pub const fn name(self) -> &'static str {
         match self {

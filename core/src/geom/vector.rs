@@ -50,6 +50,11 @@ impl<R: Real> Vec3<R> {
         Self::new(R::from_f64(v.x), R::from_f64(v.y), R::from_f64(v.z))
     }
 
+    /// Converts each component to `f64` with [`Real::to_f64`].
+    pub fn to_f64(self) -> Vec3<f64> {
+        Vec3::new(self.x.to_f64(), self.y.to_f64(), self.z.to_f64())
+    }
+
     /// minray's `vdot`: `x*x' + y*y' + z*z'`, summed left to right ([`Real::dot`]: the
     /// fixed-point formats round the exact sum once).
     #[inline]
