@@ -513,7 +513,7 @@ fn bake_as<R: BakeLiteral>(
     let _ = writeln!(s, "/// minray's constant set.");
     let _ = writeln!(
         s,
-        "pub const VARIANT: cardray::minray::Variant = cardray::MinrayVariant::{variant};"
+        "pub const VARIANT: cardray::minray::Variant = cardray::minray::Variant::{variant};"
     );
     let _ = writeln!(
         s,
