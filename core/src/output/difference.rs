@@ -40,7 +40,7 @@ impl Difference {
     /// Compares two pictures given as RGB bytes (three a pixel); `None` when their lengths
     /// differ or are not a multiple of three.
     pub fn of_bytes(a: &[u8], b: &[u8]) -> Option<Self> {
-        if a.len() % 3 != 0 {
+        if !a.len().is_multiple_of(3) {
             return None;
         }
         let (a, _) = a.as_chunks::<3>();
