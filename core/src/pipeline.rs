@@ -8,7 +8,7 @@
 use crate::error::{RenderError, SceneError};
 use crate::output::{Rgb8, ScanlineSink};
 
-/// The deepest recursion the renderer accepts. Each level of [`RenderSettings::depth`]
+/// The deepest recursion the renderer accepts. Each level of [`crate::minray::Settings::depth`] (and the lecture renderer's)
 /// costs one frame of `trace` on the stack, so this bounds the stack a render can take.
 pub const MAX_DEPTH: u32 = 16;
 
@@ -31,8 +31,8 @@ pub fn check_size(width: u32, height: u32) -> Result<(), SceneError> {
     Ok(())
 }
 
-/// Anything that renders a picture pixel by pixel: minray's [`Renderer`] and the lecture's
-/// [`crate::WorldRenderer`]. [`render_rows`] turns one into scanlines.
+/// Anything that renders a picture pixel by pixel: minray's [`crate::minray::Renderer`] and the lecture's
+/// [`crate::whitted::Renderer`]. [`render_rows`] turns one into scanlines.
 pub trait PixelRenderer {
     /// Picture width.
     fn width(&self) -> u32;

@@ -5,13 +5,11 @@
 //! 1. carry the ray into local space by the inverse: `T^-1(E) + t T^-1_3x3(D)` (the same
 //!    `t` on both sides, so the local direction is not unit length);
 //! 2. hit-test the canonical shape there;
-//! 3. take the hit point back by `T` (or, equivalently, evaluate the world ray at `t`);
-//! 4. take the normal back by the inverse transpose of `T`'s 3x3 part, `((T_3x3)^-1)^T`,
-//!    and normalise it.
+//! 3. take the hit point back by `T` (or evaluate the world ray at `t`);
+//! 4. take the normal back by the inverse transpose `((T_3x3)^-1)^T` and normalise it.
 //!
-//! The inverse and the normal matrix are computed once, when the transform is made
-//! ([`Transform::try_from_rows`] is a `const fn` for `f64` and `f32`, so a `static` scene
-//! computes them at compile time), never per ray. A singular matrix is an error.
+//! The inverse and the normal matrix are computed once, when the transform is made (a
+//! `const fn` for `f64` and `f32`), never per ray. A singular matrix is an error.
 
 use crate::{Ray, Real, Vec3};
 

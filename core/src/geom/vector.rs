@@ -9,9 +9,7 @@
 //! | `vcomb(a, A, B)` | [`Vec3::add_scaled`] on `B` | `B.x + a*A.x` |
 //! | `vunit(A)` | [`Vec3::unit`] | `0 + (1/sqrt(A.A)) * A.x` (a reciprocal, then products) |
 //!
-//! glam's `Vec3`/`DVec3` convert to and from this type; the renderer keeps its own type
-//! because it is generic over the scalar (glam's types are fixed to `f32`/`f64`) and because
-//! its operation order is part of the contract.
+//! The type is the renderer's own (not glam's) because it is generic over the scalar.
 
 use core::ops::{Add, Mul, Neg, Sub};
 

@@ -42,7 +42,7 @@ impl<'a, R> Scene<'a, R> {
 impl<R: Real> Scene<'_, R> {
     /// Checks every number the renderer will use: finite values, non-negative radii and a
     /// positive index of refraction for transparent spheres. The angle of view is checked
-    /// with the picture size when a [`crate::Renderer`] is made.
+    /// with the picture size when a [`super::Renderer`] is made.
     ///
     /// In a bounded format (fixed point) it first checks that the scene fits the format, as
     /// [`Scene::check_range`] does.
@@ -60,7 +60,7 @@ impl<R: Real> Scene<'_, R> {
 }
 
 impl<R: Real> Scene<'_, R> {
-    /// Whether this scene renders in the number format `T`: [`minray::Scene::validate`], then `T`'s
+    /// Whether this scene renders in the number format `T`: [`Scene::validate`], then `T`'s
     /// range. Call it on the `f64` scene before converting it, so an error names the true
     /// figures rather than saturated ones:
     ///

@@ -5,7 +5,7 @@ use super::variant::RootRules;
 use crate::{Real, Vec3};
 
 /// The names of a minray sphere's twelve numbers, in the listing's order; a
-/// [`SceneError`] names a field by its index here.
+/// [`crate::SceneError`] names a field by its index here.
 pub const SPHERE_FIELDS: [&str; 12] = [
     "x", "y", "z", "red", "green", "blue", "radius", "kd", "ks", "kt", "kl", "ir",
 ];
@@ -98,7 +98,7 @@ impl<R: Copy> Sphere<R> {
 
 impl<R: Copy> Sphere<R> {
     /// The sphere's twelve numbers in minray's order (the inverse of
-    /// [`Sphere::from_minray`]; [`crate::SPHERE_FIELDS`] names them).
+    /// [`Sphere::from_minray`]; [`SPHERE_FIELDS`] names them).
     pub const fn to_minray(&self) -> [R; 12] {
         let m = &self.material;
         [
@@ -143,7 +143,7 @@ impl<R: Real> Sphere<R> {
     /// When there is no real root, `sqrt(...)` is replaced by `rules.no_root`. The near root
     /// is taken if it exceeds `rules.near_root_above`, else the far one. The caller accepts
     /// the result with [`RootRules::accepts`] and `u < tmin`; nothing here rejects it, which
-    /// is what lets the listing's sky quirk through (see [`crate::Variant`]).
+    /// is what lets the listing's sky quirk through (see [`super::Variant`]).
     #[inline]
     pub fn minray_root(
         &self,

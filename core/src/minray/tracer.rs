@@ -8,36 +8,8 @@
 //!        + ks * reflected + kt * refracted + kl * sphere_colour
 //! ```
 //!
-//! and a ray that hits nothing sees `ambient`. Each term is computed in the listing's own
-//! operation order (see [`crate::vector`] for `vdot`, `vcomb` and `vunit`):
-//!
-//! ```text
-//! inner   = vcomb(kd, color, vcomb(kl, sphere_colour, black))     // (0 + kl*C) + kd*color
-//! kso     = vcomb(ks, trace(reflected ray), inner)                 // inner + ks*R
-//! result  = vcomb(kt, trace(refracted ray) or black, kso)          // kso + kt*T
-//! ```
-//!
-//! C leaves the order of function arguments open, and the listing reads the global `U`
-//! (the sphere's colour) after recursive calls that overwrite it; it works because gcc on
-//! x86-64 evaluates the `kd`/`kl` terms first. This port has no globals, so the question
-//! does not arise: it computes what that evaluation order computes.
-//!
-//! Shortcuts the original does not take, each one leaving every bit of the result as it
-//! is (proved by the byte-identical tests against the C, and argued here):
-//!
-//! - a reflected ray is traced only when `ks != 0` and a refracted one only when `kt != 0`:
-//!   the original adds `0 * R`, which is `+-0` for the finite colours trace returns, and
-//!   `x + 0 == x` for every `x` that is not `-0` (no sum here is: they start from `+0`);
-//! - lights are the spheres with `kl != 0` (for the others `e = 0 * (N.L)` is never `> 0`);
-//! - a surface with `kd = 0` gathers no light (`kd * light` is `+-0`, `light` being finite
-//!   by [`Scene::validate`]), so its shadow rays are not traced, and a sphere with
-//!   `kd = ks = kt = 0` (minray's lights, and the listing's sky) is just its glow `kl * C`;
-//! - at the last level no secondary ray is made (`trace` would return black for it);
-//! - the shadow test [`Tracer::sees`] answers "is the nearest hit this light?"
-//!   without finding the nearest hit, and stops at the first sphere that is in the way.
-//!
-//! Together they took the listing's scene from 4,259 to about 2,680 instructions per pixel
-//! on the Cortex-M4F (128², depth 3, f32; `docs/footprint.md`).
+//! Each term is computed in the listing's own operation order, and the shortcuts the
+//! original does not take leave every bit as it is: `docs/renderers.md` argues each one.
 
 use super::hit_strategy::HitStrategy;
 use super::scene::Scene;
@@ -122,7 +94,7 @@ impl<'s, R: Real> Tracer<'s, R> {
     /// minray's `trace`: the colour seen along `origin + t * dir` with `level` bounces left
     /// (0 gives black, 1 primary rays only).
     ///
-    /// Recursion is bounded by `level`, which [`crate::Renderer`] checks against
+    /// Recursion is bounded by `level`, which [`super::Renderer`] checks against
     /// [`crate::MAX_DEPTH`]; each level holds one frame, so the worst-case stack is `level`
     /// frames of this function.
     pub(crate) fn trace(&self, level: u32, origin: Vec3<R>, dir: Vec3<R>) -> Vec3<R> {

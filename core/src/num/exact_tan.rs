@@ -2,17 +2,11 @@
 //!
 //! minray's camera needs one transcendental value per picture, `tan(AOV/2)`. The C library's
 //! `tan` and the `libm` crate's disagree by one ULP for some angles (64, 76, 78 and 122
-//! degrees among them), which moves every camera ray and can flip a pixel. glibc's `tan` is
-//! correctly rounded for the arguments we compare against (the host's tests check every
-//! whole-degree and many fractional angles), so the camera computes the correctly rounded
-//! value itself: the same bytes as the C oracle, on every target, with no dependence on
-//! which maths library is linked.
-//!
-//! Method: `sin x` and `cos x` by their Taylor series in double-double arithmetic (about
-//! 106 bits; the argument is at most π/2 for any valid angle of view, so no range reduction
-//! is needed), their quotient in double-double, and one final rounding to `f64`. Products
-//! use Dekker's splitting rather than a fused multiply-add, so the code is exact on targets
-//! without an FMA instruction.
+//! degrees among them), which moves every camera ray and can flip a pixel; glibc's is
+//! correctly rounded at the angles we compare against, so the camera computes the correctly
+//! rounded value itself. Method: `sin` and `cos` by their Taylor series in double-double
+//! (about 106 bits; no range reduction is needed below π/2), their quotient, one final
+//! rounding; products by Dekker's splitting, so targets without FMA get the same bits.
 
 /// An unevaluated sum `hi + lo` with `|lo| <= ulp(hi) / 2`.
 #[derive(Clone, Copy, Debug)]

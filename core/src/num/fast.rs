@@ -4,35 +4,10 @@
 //! rounding, conversions) except the functions whose cost dominates on a small part:
 //! `sqrt`, `vunit`'s `1/sqrt(v.v)` and `sin_cos`. They start from micromath's
 //! approximations and take `N` Newton steps `y = y (3 - x y^2) / 2` on the inverse square
-//! root (multiplies only: no division, no square root), each squaring the relative error:
-//!
-//! | `N` | `1/sqrt` error | what it is |
-//! |---|---|---|
-//! | 0 | 3.4 % | micromath as it is (`invsqrt`; `sqrt` is its own bit trick, 6 %) |
-//! | 1 | 0.17 % | the original "fast inverse square root" |
-//! | 2 | 5e-6 | about `f32`'s own accuracy |
-//! | 3 (default) | exact to the format's rounding (`f64` starts from the 0.17 % of one `f32` step) | enough for every format here |
-//!
-//! | | `1/sqrt` start | `sin_cos` |
-//! |---|---|---|
-//! | `Fast<f32>` | micromath's `invsqrt` (the magic-constant trick) | micromath's (polynomial, < 0.002) |
-//! | `Fast<f64>` | the same in `f32` plus one `f32` Newton step, widened; Newton steps in `f64` | the same in `f32`, widened |
-//! | `Fast<Q16_16>`, `Fast<Q32_32>` | the same trick on the integer (log-linear, same bias), Newton steps in integers | CORDIC with 16 instead of 32 rotations (< 5e-5) |
-//!
-//! The renderer is very sensitive to unit vectors: minray's roots assume `|D| = 1`, and a
-//! hit point off the surface by more than the secondary-ray offset starts its rays inside
-//! the sphere. Measured on the listing's scene (`tests/fixed_point.rs`): `N = 0` and
-//! `N = 1` are not recognisable (about 19 and 20 dB against the exact maths), `N = 2` is
-//! enough for `f32` and Q16.16 but not for `f64` and Q32.32 (whose surface offsets are
-//! finer), and with `N = 3` every format renders the card's picture exactly as its exact
-//! maths does. The lecture scenes need `f64`'s unit vectors within its offsets, which is
-//! why `Fast<f64>` starts one step ahead: from micromath's 3.4 %, three steps stop at
-//! 3e-11 and `primitives.toml` came out at 20.8 dB, `whitted.toml` at 13.1 dB against exact
-//! maths; from 0.17 % they are identical, `transforms.toml` within one level (80 dB). The choice is independent of the number format. Every `Fast<T, N>` uses
-//! [`crate::minray::HitStrategy::Robust`]. Everything stays deterministic (IEEE operations and bit
-//! manipulations, or integer code).
-//!
-//! Available with the `fast-math` feature (which brings in `micromath`).
+//! root (multiplies only), each squaring the relative error: 3.4 % at `N = 0`, 0.17 % at 1,
+//! 5e-6 at 2, and at the default 3 exact to the format's rounding (`Fast<f64>` starts from
+//! one `f32` step). Every `Fast<T, N>` uses [`crate::minray::HitStrategy::Robust`].
+//! Available with the `fast-math` feature; `docs/number-formats.md` measures the pictures.
 
 use core::fmt;
 use core::ops::{Add, Div, Mul, Neg, Sub};
@@ -132,7 +107,7 @@ impl FastMath for f64 {
 }
 
 /// A number format `T` with fast, approximate maths: micromath's approximations refined by
-/// `NEWTON` Newton steps (see the [module](self)).
+/// `NEWTON` Newton steps (see `docs/number-formats.md`).
 ///
 /// ```
 /// use cardray::{Fast, Real};

@@ -1,15 +1,8 @@
 //! The FPU's square root, `VSQRT.F32`, on Arm hard-float targets (Cortex-M4F, M7, M33 ...).
 //!
-//! On these targets `libm::sqrtf` is a software routine of a few dozen instructions with a
-//! table lookup; the FPU computes the same function in one instruction. IEEE 754 defines the
-//! square root as correctly rounded, and both implement exactly that, so switching changes
-//! no bit of any picture: `examples/firmware/src/bin/sqrt-check.rs` compares the two on the
-//! Cortex-M4F under QEMU (every exponent, random and extreme mantissas, subnormals, zeros,
-//! infinities, and every value in `[1, 4)`), since the host cannot run this instruction.
-//!
-//! Every Arm hard-float ABI (`target_abi = "eabihf"`) implies a VFP unit, and every VFP
-//! version has `VSQRT.F32`. The FPU's default state is round-to-nearest with subnormals
-//! supported (FPSCR.FZ = 0), the rounding `libm` assumes.
+//! `libm::sqrtf` is a software routine of a few dozen instructions there; the FPU computes
+//! the same correctly rounded function in one. `examples/firmware/src/bin/sqrt-check.rs`
+//! compares the two bit for bit under QEMU, since the host cannot run the instruction.
 //!
 //! This module is the only `unsafe` code in cardray: Rust has no safe way to reach the
 //! instruction from `no_std` code (`f32::sqrt` lives in `std`, and `core::arch::arm` has no

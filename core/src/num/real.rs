@@ -1,26 +1,15 @@
 //! The scalar the whole renderer is generic over.
 //!
 //! Shapes, shading and the render loop are written once against [`Real`]; `f64` and `f32`
-//! implement it here. Everything a number format must provide is in this one trait, so a
-//! fixed-point type (`super::fixed`) is added by implementing it, without touching shapes
-//! or shading:
+//! implement it here, the fixed-point formats in `super::fixed`. A format provides the four
+//! operations and comparisons, conversions, [`Real::sqrt`], [`Real::quantise`] (the
+//! picture's `%.0f` rule), [`Real::offset_from_surface`] (a property of the format's
+//! spacing, not of the scene), and hooks with defaults that fixed point overrides
+//! ([`Real::dot`], [`Real::unit_vector`], [`Real::MAX_DISTANCE`], [`Real::MIN_RADIUS`]).
 //!
-//! - the four arithmetic operations and comparisons (the operator traits),
-//! - exact conversion from small integers (pixel offsets) and rounding conversion from
-//!   `f64` (scene constants),
-//! - [`Real::sqrt`], the only transcendental function the per-ray code needs,
-//! - [`Real::quantise`], the picture's `%.0f` rule,
-//! - [`Real::offset_from_surface`], how far a new ray's origin moves off a surface, which is a
-//!   property of the number format's spacing, not of the scene,
-//! - hooks with defaults that fixed-point formats override: [`Real::dot`] (one rounding
-//!   instead of three), [`Real::unit_vector`] (a fixed-point format cannot hold `v.v` of a
-//!   long vector), and [`Real::MAX_DISTANCE`] and
-//!   [`Real::MIN_RADIUS`], the range of scene sizes a bounded format renders
-//!   ([`crate::minray::Scene::validate`] refuses scenes outside it).
-//!
-//! All of it is deterministic: `sqrt` comes from `libm` (correctly rounded on every target;
-//! on Arm hard-float targets the FPU's `VSQRT.F32`, equally correctly rounded),
-//! nothing uses fused multiply-add, and the compiler does not contract `a * b + c`.
+//! All of it is deterministic: `sqrt` is correctly rounded on every target (`libm`, or the
+//! FPU's `VSQRT.F32` on Arm hard-float), nothing uses fused multiply-add, and the compiler
+//! does not contract `a * b + c`.
 
 use core::fmt::Debug;
 use core::ops::{Add, Div, Mul, Neg, Sub};

@@ -1,4 +1,4 @@
-//! Scanlines into an [embedded-graphics] display: [`output::DrawTargetSink`] (feature
+//! Scanlines into an [embedded-graphics] display: [`DrawTargetSink`] (feature
 //! `embedded-graphics`).
 //!
 //! Display drivers implement `DrawTarget::fill_contiguous` as their fast path: one address
@@ -11,38 +11,6 @@
 //! trades banding in smooth gradients for a fixed fine pattern. The dither depends only on
 //! the pixel's position in the picture, so the same picture always gives the same display
 //! contents. Other colour types can take part by implementing [`FromRgb8`].
-//!
-//! ```
-//! use cardray::{minray, output, Rgb8, Vec3};
-//! use embedded_graphics_core::pixelcolor::Rgb565;
-//! use embedded_graphics_core::prelude::*;
-//! # use core::convert::Infallible;
-//! # use embedded_graphics_core::primitives::Rectangle;
-//! # struct Display([Rgb565; 160 * 128]);
-//! # impl OriginDimensions for Display { fn size(&self) -> Size { Size::new(160, 128) } }
-//! # impl DrawTarget for Display {
-//! #     type Color = Rgb565;
-//! #     type Error = Infallible;
-//! #     fn draw_iter<I: IntoIterator<Item = Pixel<Rgb565>>>(&mut self, pixels: I) -> Result<(), Infallible> {
-//! #         for Pixel(p, c) in pixels { self.0[p.y as usize * 160 + p.x as usize] = c; }
-//! #         Ok(())
-//! #     }
-//! # }
-//! # let mut display = Display([Rgb565::BLACK; 160 * 128]);
-//!
-//! static SPHERES: [minray::Sphere<f32>; 2] = [
-//!     minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-//!     minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
-//! ];
-//! static SCENE: minray::Scene<'static, f32> = minray::Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
-//!
-//! // A 160 x 128 display (`display` is any DrawTarget<Color = Rgb565>, e.g. an ST7735 driver).
-//! let settings = minray::Settings { width: 160, height: 128, ..RenderSettings::square::<f32>(0, 3, minray::Variant::Card) };
-//! let mut row = [Rgb8::default(); 160];
-//! let mut sink = output::DrawTargetSink::new(&mut display).dithered();
-//! minray::Renderer::new(&SCENE, &settings)?.render(&mut row, &mut sink)?;
-//! # Ok::<(), Box<dyn core::error::Error>>(())
-//! ```
 //!
 //! [embedded-graphics]: https://docs.rs/embedded-graphics
 
@@ -118,6 +86,38 @@ impl FromRgb8 for Rgb565 {
 
 /// A [`ScanlineSink`] that draws each row into an embedded-graphics [`DrawTarget`] with one
 /// `fill_contiguous` call, at `origin + (0, y)`.
+///
+/// ```
+/// use cardray::{minray, output, Rgb8, Vec3};
+/// use embedded_graphics_core::pixelcolor::Rgb565;
+/// use embedded_graphics_core::prelude::*;
+/// # use core::convert::Infallible;
+/// # use embedded_graphics_core::primitives::Rectangle;
+/// # struct Display([Rgb565; 160 * 128]);
+/// # impl OriginDimensions for Display { fn size(&self) -> Size { Size::new(160, 128) } }
+/// # impl DrawTarget for Display {
+/// #     type Color = Rgb565;
+/// #     type Error = Infallible;
+/// #     fn draw_iter<I: IntoIterator<Item = Pixel<Rgb565>>>(&mut self, pixels: I) -> Result<(), Infallible> {
+/// #         for Pixel(p, c) in pixels { self.0[p.y as usize * 160 + p.x as usize] = c; }
+/// #         Ok(())
+/// #     }
+/// # }
+/// # let mut display = Display([Rgb565::BLACK; 160 * 128]);
+///
+/// static SPHERES: [minray::Sphere<f32>; 2] = [
+///     minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
+///     minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
+/// ];
+/// static SCENE: minray::Scene<'static, f32> = minray::Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
+///
+/// // A 160 x 128 display (`display` is any DrawTarget<Color = Rgb565>, e.g. an ST7735 driver).
+/// let settings = minray::Settings { width: 160, height: 128, ..minray::Settings::square::<f32>(0, 3, minray::Variant::Card) };
+/// let mut row = [Rgb8::default(); 160];
+/// let mut sink = output::DrawTargetSink::new(&mut display).dithered();
+/// minray::Renderer::new(&SCENE, &settings)?.render(&mut row, &mut sink)?;
+/// # Ok::<(), Box<dyn core::error::Error>>(())
+/// ```
 #[derive(Debug)]
 pub struct DrawTargetSink<'d, D> {
     target: &'d mut D,

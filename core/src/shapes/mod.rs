@@ -1,22 +1,15 @@
 //! The lecture's primitives, one file each, in their own (local) coordinates.
 //!
-//! Every shape answers the same question: the nearest hit of a ray with `t` strictly
-//! between `t_min` and `t_max`. Rays may have non-unit directions (a ray carried into an
-//! object's local space by its inverse transform keeps its `t`), so every test works with
-//! the full quadratic `a t^2 + 2 b' t + c` or the plane equation, never assuming `|D| = 1`.
+//! Every shape answers the same questions: the nearest hit of a ray with `t` strictly
+//! between `t_min` and `t_max` (`intersect`), whether there is one (`hits`, the cheap path
+//! for shadow rays), and a box around it (`bounds`, `None` where it is unbounded). Rays may
+//! have non-unit directions (a ray carried into local space keeps its `t`), so no test
+//! assumes `|D| = 1`. Normals are unit length and point outward. `docs/renderers.md` lists
+//! each shape's definition and normal as the lecture gives them.
 //!
-//! Normals are unit length and point *outward* (out of the solid, or along the given normal
-//! for planes and polygons); the shading code turns them to face the ray.
-//!
-//! | shape | local definition | normal (the lecture's table) |
-//! |---|---|---|
-//! | [`Sphere`] | `|X - c| = r` | `(X - c) / r` (`N = X` for the unit sphere) |
-//! | [`Plane`] | `N.(X - p) = 0` | `N` |
-//! | [`Cylinder`] | `x^2 + y^2 = r^2`, optionally `z_min <= z <= z_max` with disc caps | `(x, y, 0) / r` |
-//! | [`Cone`] | `x^2 + y^2 = z^2`, optionally `z_min <= z <= z_max` with disc caps | `X x (X x (0, 0, z))`, i.e. `(x, y, -z)` normalised |
-//! | [`AaBox`] | `min <= X <= max` (slabs) | the face's axis |
-//! | [`Triangle`] | barycentric `A + u (B - A) + v (C - A)`, `u, v >= 0`, `u + v <= 1` | `(B - A) x (C - A)`, or the vertex normals interpolated |
-//! | [`Polygon`] | planar vertices, inside by [`FillRule`] | `(v_n - v_1) x (v_2 - v_1)` as the lecture writes it, oriented by the winding |
+//! Sphere and plane are always compiled in; each other primitive has a cargo feature
+//! (`shape-cylinder`, `shape-cone`, `shape-box`, `shape-triangle`, `shape-polygon`, all on
+//! by default), so firmware for one scene carries only the primitives that scene uses.
 
 //! Sphere and plane are always compiled in; each other primitive has a cargo feature
 //! (`shape-cylinder`, `shape-cone`, `shape-box`, `shape-triangle`, `shape-polygon`, all on

@@ -1,19 +1,10 @@
 //! The numerically stable quadratic, and the small helpers the quadric shapes share.
 //!
-//! The textbook formula `t = (-b ± sqrt(b^2 - 4ac)) / 2a` subtracts two nearly equal numbers
-//! for one of the roots whenever `b^2 >> |ac|`: with `b < 0`, `-b - sqrt(b^2 - 4ac)` cancels
-//! and the small root loses every digit (a ray from far away to a nearby surface, or
-//! a near-tangent ray). The stable form (Press et al., *Numerical Recipes*, section 5.6;
-//! Haines, Günther and Akenine-Möller, "Precision Improvements for Ray/Sphere
-//! Intersection", *Ray Tracing Gems* ch. 7, 2019) only ever *adds* magnitudes:
-//!
-//! ```text
-//! q  = -(b' + sign(b') sqrt(b'^2 - ac))      (b' = b / 2, the "half b")
-//! t0 = q / a,   t1 = c / q                   (Vieta: t0 t1 = c / a)
-//! ```
-//!
-//! The discriminant `b'^2 - ac` itself still cancels for near-tangent rays; shapes that can
-//! compute it in a better way (the sphere's `r^2 - |f - (f.d / d.d) d|^2`, the cone's
+//! The textbook `t = (-b ± sqrt(b^2 - 4ac)) / 2a` cancels for one root whenever
+//! `b^2 >> |ac|`. The stable form (Press et al., *Numerical Recipes* 5.6; Haines et al.,
+//! *Ray Tracing Gems* ch. 7) only ever adds magnitudes: `q = -(b' + sign(b') sqrt(b'^2 - ac))`,
+//! `t0 = q / a`, `t1 = c / q`. The discriminant itself still cancels for near-tangent rays;
+//! shapes that compute it better (the sphere's `r^2 - |f - (f.d / d.d) d|^2`, the cone's
 //! cross-product form) pass their own to [`roots_with_discriminant`].
 
 use super::{Extent, SurfaceHit};

@@ -6,7 +6,7 @@ use super::quadratic::{Nearest, finite_hit, normalised, roots_with_discriminant}
 use crate::geom::Aabb;
 use crate::{Ray, Real, Vec3};
 
-/// A sphere (a shape only; minray's [`crate::Sphere`] carries a material as well).
+/// A sphere (a shape only; minray's [`crate::minray::Sphere`] carries a material as well).
 ///
 /// ```
 /// use cardray::shapes::Sphere;

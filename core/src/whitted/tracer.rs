@@ -10,13 +10,6 @@
 //!   + reflection   * trace(D - 2 (D.N) N)
 //!   + transmission * trace(refracted D)      (Snell; total internal reflection reflects)
 //! ```
-//!
-//! `R = L - 2(L.N)N` is the lecture's formula: with `L` pointing from `P` to the light it
-//! is the mirror image of the light's direction, negated, so the highlight peaks where it
-//! lines up with the eye ray `E = D` itself.
-//!
-//! Secondary rays start a few ULPs off the surface along the geometric normal, on the side
-//! they leave from ([`Real::offset_from_surface`]); they then accept any `t > 0`.
 
 use super::camera::concentric_disc;
 use super::light::Light;

@@ -10,7 +10,7 @@ use crate::geom::Transform;
 use crate::shapes::Shape;
 use crate::{Real, Vec3};
 
-/// A scene for the lecture's renderer. Like minray's [`crate::Scene`] it borrows its
+/// A scene for the lecture's renderer. Like minray's [`crate::minray::Scene`] it borrows its
 /// arrays, so it can be `static`:
 ///
 /// ```
@@ -80,7 +80,7 @@ impl<'a, R> World<'a, R> {
 
 impl<R: Real> World<'_, R> {
     /// Checks every object, material and light (the camera is checked with the picture
-    /// size when a [`crate::Renderer`] is made).
+    /// size when a [`super::Renderer`] is made).
     pub fn validate(&self) -> Result<(), SceneError> {
         if !self.ambient.is_finite() {
             return Err(SceneError::NonFiniteAmbient);

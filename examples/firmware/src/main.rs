@@ -5,7 +5,7 @@
 //!   the scene file named by `CARDRAY_SCENE`: a minray scene or a lecture (`phong`) scene,
 //!   in the number format and maths of `CARDRAY_REAL` and `CARDRAY_MATH`. The bake also
 //!   writes `renderer()`, which makes the scene's renderer (minray's `Renderer` or the
-//!   lecture's `WorldRenderer`), so this file does not depend on which kind it is.
+//!   lecture's `whitted::Renderer`), so this file does not depend on which kind it is.
 //! - The picture leaves row by row on the semihosting stdout (QEMU's standard output): the
 //!   P6 header, then each row as soon as it is finished. The only pixel memory is one row.
 //! - Figures go to the semihosting stderr as `key: value` lines: the cost in instructions
