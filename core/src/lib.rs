@@ -19,23 +19,16 @@
 //! settings and buffers are [`SceneError`]s, not panics. `ARCHITECTURE.md` follows one ray.
 //!
 //! ```
-//! use cardray::minray::{Scene, Settings, Sphere, Variant, render};
-//! use cardray::{FnSink, Rgb8, Vec3};
+//! use cardray::minray::{self, Scene, Settings, Variant, render};
+//! use cardray::{FnSink, Rgb8};
 //!
-//! // The lecture listing's scene.
-//! static SPHERES: [Sphere<f64>; 5] = [
-//!     Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-//!     Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
-//!     Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
-//!     Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
-//!     Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
-//! ];
-//! static SCENE: Scene<'static, f64> = Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
+//! // The lecture listing's scene: five spheres in a `static`.
+//! let scene: &Scene<'static, f64> = &minray::listing::SCENE;
 //!
 //! let settings = Settings::square::<f64>(32, 3, Variant::Card);
 //! let mut row = [Rgb8::default(); 32];
 //! let mut top_left = None;
-//! render(&SCENE, &settings, &mut row, &mut FnSink(|y: u32, pixels: &[Rgb8]| {
+//! render(scene, &settings, &mut row, &mut FnSink(|y: u32, pixels: &[Rgb8]| {
 //!     if y == 0 { top_left = Some(pixels[0]); }
 //!     Ok::<(), core::convert::Infallible>(())
 //! }))?;

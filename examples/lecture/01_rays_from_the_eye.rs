@@ -34,16 +34,8 @@ use cardray::shapes;
 use cardray::{Ray, Vec3, minray};
 use common::{Canvas, Res, grid, rgb};
 
-/// The business card's scene: `x y z  r g b  radius  kd ks kt kl ir` per sphere.
-static SPHERES: [minray::Sphere<f64>; 5] = [
-    minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-    minray::Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
-    minray::Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
-    minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
-    minray::Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
-];
-static SCENE: minray::Scene<'static, f64> =
-    minray::Scene::new(&SPHERES, Vec3::new(0.02, 0.02, 0.02), 25.0);
+/// The business card's scene (`cardray::minray::listing`): five spheres, each `x y z  r g b  radius  kd ks kt kl ir`.
+static SCENE: &minray::Scene<'static, f64> = &minray::listing::SCENE;
 
 const WIDTH: u32 = 256;
 const HEIGHT: u32 = 256;

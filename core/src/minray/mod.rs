@@ -7,6 +7,7 @@
 
 mod camera;
 mod hit_strategy;
+pub mod listing;
 mod renderer;
 mod scene;
 mod sphere;

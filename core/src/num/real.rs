@@ -131,6 +131,63 @@ pub fn powi<R: Real>(mut x: R, mut n: u32) -> R {
 
 const ORIGIN: f64 = 1.0 / 32.0;
 
+/// The methods `f64` and `f32` share, written once: `$bits`/`$ibits` are the format's
+/// unsigned and signed integer of the same width, `$round` is 2^(mantissa bits) and
+/// `$origin_step` the offset near the origin.
+macro_rules! ieee_methods {
+    ($t:ty, $bits:ty, $ibits:ty, $fabs:path, $sincos:path, $round:expr, $origin_step:expr) => {
+        #[inline]
+        fn is_finite(self) -> bool {
+            self.is_finite()
+        }
+        #[inline]
+        fn ulp(self) -> Self {
+            let a = $fabs(self);
+            <$t>::from_bits(a.to_bits() + 1) - a
+        }
+        #[inline]
+        fn sin_cos(self) -> (Self, Self) {
+            $sincos(self)
+        }
+        #[inline]
+        fn quantise(self) -> u8 {
+            // Round half to even as `rint` does, by adding and removing 2^(mantissa bits):
+            // exact for 0 <= x < that in the default rounding mode, and much cheaper than a
+            // software `rint` (the M4F's FPU has no rounding instruction). NaN fails both
+            // tests: 0.
+            const ROUND: $t = $round;
+            let x = 255.0 * self;
+            if x >= 255.0 {
+                255
+            } else if x >= 0.0 {
+                ((x + ROUND) - ROUND) as u8
+            } else {
+                0
+            }
+        }
+        #[inline]
+        fn offset_from_surface(self, normal: Self) -> Self {
+            // Wächter and Binder's constants (Ray Tracing Gems ch. 6) are for f32; for f64
+            // the integer step stays 256 ULPs and the near-zero step shrinks by the ratio of
+            // the two formats' epsilons (2^-29).
+            const FLOAT_SCALE: $t = $origin_step;
+            const INT_SCALE: $t = 256.0;
+            if $fabs(self) < ORIGIN as $t {
+                return self + FLOAT_SCALE * normal;
+            }
+            // `as` saturates, so a huge or NaN normal cannot overflow here.
+            let steps = (INT_SCALE * normal) as $ibits;
+            let bits = self.to_bits() as $ibits;
+            let moved = if self < 0.0 {
+                bits.wrapping_sub(steps)
+            } else {
+                bits.wrapping_add(steps)
+            };
+            <$t>::from_bits(moved as $bits)
+        }
+    };
+}
+
 impl Real for f64 {
     const ZERO: Self = 0.0;
     const ONE: Self = 1.0;
@@ -154,56 +211,18 @@ impl Real for f64 {
         libm::sqrt(self)
     }
     #[inline]
-    fn is_finite(self) -> bool {
-        self.is_finite()
-    }
-    #[inline]
-    fn ulp(self) -> Self {
-        let a = libm::fabs(self);
-        f64::from_bits(a.to_bits() + 1) - a
-    }
-    #[inline]
-    fn sin_cos(self) -> (Self, Self) {
-        libm::sincos(self)
-    }
-    #[inline]
     fn from_random_bits(bits: u32) -> Self {
         f64::from(bits) * (1.0 / 4_294_967_296.0)
     }
-    #[inline]
-    fn quantise(self) -> u8 {
-        // Round half to even as `rint` does, by adding and removing 2^52: exact for
-        // 0 <= x < 2^52 in the default rounding mode, and much cheaper than a software
-        // `rint` (the M4F's FPU has no rounding instruction). NaN fails both tests: 0.
-        const ROUND: f64 = 4_503_599_627_370_496.0;
-        let x = 255.0 * self;
-        if x >= 255.0 {
-            255
-        } else if x >= 0.0 {
-            ((x + ROUND) - ROUND) as u8
-        } else {
-            0
-        }
-    }
-    #[inline]
-    fn offset_from_surface(self, normal: Self) -> Self {
-        // The paper's constants are for f32; for f64 the integer step stays 256 ULPs and
-        // the near-zero step shrinks by the ratio of the two formats' epsilons (2^-29).
-        const FLOAT_SCALE: f64 = 1.0 / 65536.0 / 536_870_912.0;
-        const INT_SCALE: f64 = 256.0;
-        if libm::fabs(self) < ORIGIN {
-            return self + FLOAT_SCALE * normal;
-        }
-        // `as` saturates, so a huge or NaN normal cannot overflow here.
-        let steps = (INT_SCALE * normal) as i64;
-        let bits = self.to_bits() as i64;
-        let moved = if self < 0.0 {
-            bits.wrapping_sub(steps)
-        } else {
-            bits.wrapping_add(steps)
-        };
-        f64::from_bits(moved as u64)
-    }
+    ieee_methods!(
+        f64,
+        u64,
+        i64,
+        libm::fabs,
+        libm::sincos,
+        4_503_599_627_370_496.0,
+        1.0 / 65536.0 / 536_870_912.0
+    );
 }
 
 impl Real for f32 {
@@ -235,54 +254,19 @@ impl Real for f32 {
         libm::sqrtf(self)
     }
     #[inline]
-    fn is_finite(self) -> bool {
-        self.is_finite()
-    }
-    #[inline]
-    fn ulp(self) -> Self {
-        let a = libm::fabsf(self);
-        f32::from_bits(a.to_bits() + 1) - a
-    }
-    #[inline]
-    fn sin_cos(self) -> (Self, Self) {
-        libm::sincosf(self)
-    }
-    #[inline]
     fn from_random_bits(bits: u32) -> Self {
         // The top 24 bits: exactly representable, so the result stays below 1.
         (bits >> 8) as f32 * (1.0 / 16_777_216.0)
     }
-    #[inline]
-    fn quantise(self) -> u8 {
-        // Round half to even as `rint` does, by adding and removing 2^23: exact for
-        // 0 <= x < 2^23 in the default rounding mode, and much cheaper than a software
-        // `rint` (the M4F's FPU has no rounding instruction). NaN fails both tests: 0.
-        const ROUND: f32 = 8_388_608.0;
-        let x = 255.0 * self;
-        if x >= 255.0 {
-            255
-        } else if x >= 0.0 {
-            ((x + ROUND) - ROUND) as u8
-        } else {
-            0
-        }
-    }
-    #[inline]
-    fn offset_from_surface(self, normal: Self) -> Self {
-        const FLOAT_SCALE: f32 = 1.0 / 65536.0;
-        const INT_SCALE: f32 = 256.0;
-        if libm::fabsf(self) < ORIGIN as f32 {
-            return self + FLOAT_SCALE * normal;
-        }
-        let steps = (INT_SCALE * normal) as i32;
-        let bits = self.to_bits() as i32;
-        let moved = if self < 0.0 {
-            bits.wrapping_sub(steps)
-        } else {
-            bits.wrapping_add(steps)
-        };
-        f32::from_bits(moved as u32)
-    }
+    ieee_methods!(
+        f32,
+        u32,
+        i32,
+        libm::fabsf,
+        libm::sincosf,
+        8_388_608.0,
+        1.0 / 65536.0
+    );
 }
 
 #[cfg(test)]

@@ -68,14 +68,10 @@ impl<R: Real> Material<R> {
     /// Clear glass of the given index of refraction.
     pub const fn glass(refractive_index: R) -> Self {
         Self {
-            colour: Vec3::new(R::ONE, R::ONE, R::ONE),
-            ambient: R::ZERO,
-            diffuse: R::ZERO,
-            specular: R::ZERO,
-            shininess: 1,
             reflection: R::ZERO,
             transmission: R::ONE,
             refractive_index,
+            ..Self::mirror()
         }
     }
 
