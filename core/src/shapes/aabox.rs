@@ -42,6 +42,14 @@ impl Face {
 }
 
 impl<R: Copy> AaBox<R> {
+    /// The shape's name as scene files spell it.
+    pub const KIND: &'static str = "box";
+
+    /// [`Self::KIND`], for a value.
+    pub const fn kind(&self) -> &'static str {
+        Self::KIND
+    }
+
     /// A box from its two corners.
     pub const fn new(min: Vec3<R>, max: Vec3<R>) -> Self {
         Self { min, max }
@@ -131,6 +139,12 @@ impl<R: Real> AaBox<R> {
     /// The box itself.
     pub fn bounds(&self) -> Option<Aabb<R>> {
         Some(Aabb::new(self.min, self.max))
+    }
+
+    /// Whether the ray hits the shape with `t_min < t < t_max` (shadow rays).
+    #[inline]
+    pub fn hits(&self, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
+        self.intersect(ray, t_min, t_max).is_some()
     }
 
     /// Checks that both corners are finite and `min <= max` in every component (a flat box

@@ -37,6 +37,14 @@ pub struct Cone<R> {
 }
 
 impl<R: Copy> Cone<R> {
+    /// The shape's name as scene files spell it.
+    pub const KIND: &'static str = "cone";
+
+    /// [`Self::KIND`], for a value.
+    pub const fn kind(&self) -> &'static str {
+        Self::KIND
+    }
+
     /// A cone from its extent.
     pub const fn new(extent: Extent<R>) -> Self {
         Self { extent }
@@ -144,6 +152,12 @@ impl<R: Real> Cone<R> {
         let (lo, hi) = (z_min.abs(), z_max.abs());
         let r = if hi > lo { hi } else { lo };
         Some(Aabb::new(Vec3::new(-r, -r, z_min), Vec3::new(r, r, z_max)))
+    }
+
+    /// Whether the ray hits the shape with `t_min < t < t_max` (shadow rays).
+    #[inline]
+    pub fn hits(&self, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
+        self.intersect(ray, t_min, t_max).is_some()
     }
 
     /// Checks a capped cone's cuts: finite, `z_min < z_max`.

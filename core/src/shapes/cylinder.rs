@@ -31,6 +31,14 @@ pub struct Cylinder<R> {
 }
 
 impl<R: Copy> Cylinder<R> {
+    /// The shape's name as scene files spell it.
+    pub const KIND: &'static str = "cylinder";
+
+    /// [`Self::KIND`], for a value.
+    pub const fn kind(&self) -> &'static str {
+        Self::KIND
+    }
+
     /// A cylinder from its radius and extent.
     pub const fn new(radius: R, extent: Extent<R>) -> Self {
         Self { radius, extent }
@@ -106,6 +114,12 @@ impl<R: Real> Cylinder<R> {
         };
         let r = self.radius.abs();
         Some(Aabb::new(Vec3::new(-r, -r, z_min), Vec3::new(r, r, z_max)))
+    }
+
+    /// Whether the ray hits the shape with `t_min < t < t_max` (shadow rays).
+    #[inline]
+    pub fn hits(&self, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
+        self.intersect(ray, t_min, t_max).is_some()
     }
 
     /// Checks that the radius is finite and positive and the cuts finite with

@@ -141,99 +141,58 @@ pub enum Shape<'a, R> {
     _Borrowed(core::marker::PhantomData<&'a ()>, core::convert::Infallible),
 }
 
+/// A `match` over every compiled-in variant of [`Shape`], binding the primitive to `$s`:
+/// adding a primitive is one variant and one line here.
+macro_rules! each_shape {
+    ($value:expr, $s:ident => $body:expr) => {
+        match $value {
+            Shape::Sphere($s) => $body,
+            Shape::Plane($s) => $body,
+            #[cfg(feature = "shape-cylinder")]
+            Shape::Cylinder($s) => $body,
+            #[cfg(feature = "shape-cone")]
+            Shape::Cone($s) => $body,
+            #[cfg(feature = "shape-box")]
+            Shape::AaBox($s) => $body,
+            #[cfg(feature = "shape-triangle")]
+            Shape::Triangle($s) => $body,
+            #[cfg(feature = "shape-polygon")]
+            Shape::Polygon($s) => $body,
+            #[cfg(not(feature = "shape-polygon"))]
+            Shape::_Borrowed(_, never) => match *never {},
+        }
+    };
+}
+
 impl<R: Real> Shape<'_, R> {
     /// The nearest hit with `t_min < t < t_max`, if any.
     #[inline]
     pub fn intersect(&self, ray: &Ray<R>, t_min: R, t_max: R) -> Option<SurfaceHit<R>> {
-        match self {
-            Self::Sphere(s) => s.intersect(ray, t_min, t_max),
-            Self::Plane(s) => s.intersect(ray, t_min, t_max),
-            #[cfg(feature = "shape-cylinder")]
-            Self::Cylinder(s) => s.intersect(ray, t_min, t_max),
-            #[cfg(feature = "shape-cone")]
-            Self::Cone(s) => s.intersect(ray, t_min, t_max),
-            #[cfg(feature = "shape-box")]
-            Self::AaBox(s) => s.intersect(ray, t_min, t_max),
-            #[cfg(feature = "shape-triangle")]
-            Self::Triangle(s) => s.intersect(ray, t_min, t_max),
-            #[cfg(feature = "shape-polygon")]
-            Self::Polygon(s) => s.intersect(ray, t_min, t_max),
-            #[cfg(not(feature = "shape-polygon"))]
-            Self::_Borrowed(_, never) => match *never {},
-        }
+        each_shape!(self, s => s.intersect(ray, t_min, t_max))
     }
 
     /// Whether the ray hits the shape with `t_min < t < t_max` (the cheap path for shadow
     /// rays: no normal is computed where a shape can avoid it).
     #[inline]
     pub fn hits(&self, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
-        match self {
-            #[cfg(feature = "shape-triangle")]
-            Self::Triangle(s) => s.hits(ray, t_min, t_max),
-            #[cfg(feature = "shape-polygon")]
-            Self::Polygon(s) => s.hits(ray, t_min, t_max),
-            _ => self.intersect(ray, t_min, t_max).is_some(),
-        }
+        each_shape!(self, s => s.hits(ray, t_min, t_max))
     }
 
     /// A box around the shape in its own coordinates; `None` for the unbounded ones
     /// (planes, infinite cylinders and cones).
     pub fn bounds(&self) -> Option<Aabb<R>> {
-        match self {
-            Self::Sphere(s) => s.bounds(),
-            Self::Plane(s) => s.bounds(),
-            #[cfg(feature = "shape-cylinder")]
-            Self::Cylinder(s) => s.bounds(),
-            #[cfg(feature = "shape-cone")]
-            Self::Cone(s) => s.bounds(),
-            #[cfg(feature = "shape-box")]
-            Self::AaBox(s) => s.bounds(),
-            #[cfg(feature = "shape-triangle")]
-            Self::Triangle(s) => s.bounds(),
-            #[cfg(feature = "shape-polygon")]
-            Self::Polygon(s) => s.bounds(),
-            #[cfg(not(feature = "shape-polygon"))]
-            Self::_Borrowed(_, never) => match *never {},
-        }
+        each_shape!(self, s => s.bounds())
     }
 
     /// Checks the shape's numbers; the reason names what is wrong.
     pub fn validate(&self) -> Result<(), &'static str> {
-        match self {
-            Self::Sphere(s) => s.validate(),
-            Self::Plane(s) => s.validate(),
-            #[cfg(feature = "shape-cylinder")]
-            Self::Cylinder(s) => s.validate(),
-            #[cfg(feature = "shape-cone")]
-            Self::Cone(s) => s.validate(),
-            #[cfg(feature = "shape-box")]
-            Self::AaBox(s) => s.validate(),
-            #[cfg(feature = "shape-triangle")]
-            Self::Triangle(s) => s.validate(),
-            #[cfg(feature = "shape-polygon")]
-            Self::Polygon(s) => s.validate(),
-            #[cfg(not(feature = "shape-polygon"))]
-            Self::_Borrowed(_, never) => match *never {},
-        }
+        each_shape!(self, s => s.validate())
     }
+}
 
+impl<R: Copy> Shape<'_, R> {
     /// The shape's name as scene files spell it.
     pub const fn kind(&self) -> &'static str {
-        match self {
-            Self::Sphere(_) => "sphere",
-            Self::Plane(_) => "plane",
-            #[cfg(feature = "shape-cylinder")]
-            Self::Cylinder(_) => "cylinder",
-            #[cfg(feature = "shape-cone")]
-            Self::Cone(_) => "cone",
-            #[cfg(feature = "shape-box")]
-            Self::AaBox(_) => "box",
-            #[cfg(feature = "shape-triangle")]
-            Self::Triangle(_) => "triangle",
-            #[cfg(feature = "shape-polygon")]
-            Self::Polygon(_) => "polygon",
-            #[cfg(not(feature = "shape-polygon"))]
-            Self::_Borrowed(_, never) => match *never {},
-        }
+        each_shape!(self, s => s.kind())
     }
 }

@@ -27,6 +27,14 @@ pub struct Plane<R> {
 }
 
 impl<R: Copy> Plane<R> {
+    /// The shape's name as scene files spell it.
+    pub const KIND: &'static str = "plane";
+
+    /// [`Self::KIND`], for a value.
+    pub const fn kind(&self) -> &'static str {
+        Self::KIND
+    }
+
     /// A plane from a point on it and its normal.
     pub const fn new(point: Vec3<R>, normal: Vec3<R>) -> Self {
         Self { point, normal }
@@ -59,6 +67,12 @@ impl<R: Real> Plane<R> {
     /// A plane has no bounds.
     pub fn bounds(&self) -> Option<Aabb<R>> {
         None
+    }
+
+    /// Whether the ray hits the shape with `t_min < t < t_max` (shadow rays).
+    #[inline]
+    pub fn hits(&self, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
+        self.intersect(ray, t_min, t_max).is_some()
     }
 
     /// Checks that the point is finite and the normal finite and not zero.

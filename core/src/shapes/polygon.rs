@@ -103,6 +103,14 @@ pub struct Polygon<'a, R> {
 }
 
 impl<'a, R: Copy> Polygon<'a, R> {
+    /// The shape's name as scene files spell it.
+    pub const KIND: &'static str = "polygon";
+
+    /// [`Self::KIND`], for a value.
+    pub const fn kind(&self) -> &'static str {
+        Self::KIND
+    }
+
     /// A polygon from its vertices and fill rule.
     pub const fn new(vertices: &'a [Vec3<R>], rule: FillRule) -> Self {
         Self { vertices, rule }

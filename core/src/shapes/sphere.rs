@@ -24,6 +24,14 @@ pub struct Sphere<R> {
 }
 
 impl<R: Copy> Sphere<R> {
+    /// The shape's name as scene files spell it.
+    pub const KIND: &'static str = "sphere";
+
+    /// [`Self::KIND`], for a value.
+    pub const fn kind(&self) -> &'static str {
+        Self::KIND
+    }
+
     /// A sphere from its centre and radius.
     pub const fn new(centre: Vec3<R>, radius: R) -> Self {
         Self { centre, radius }
@@ -111,6 +119,12 @@ impl<R: Real> Sphere<R> {
         let r = self.radius.abs();
         let r = Vec3::new(r, r, r);
         Some(Aabb::new(self.centre - r, self.centre + r))
+    }
+
+    /// Whether the ray hits the shape with `t_min < t < t_max` (shadow rays).
+    #[inline]
+    pub fn hits(&self, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
+        self.intersect(ray, t_min, t_max).is_some()
     }
 
     /// Checks that the centre is finite and the radius finite and positive.

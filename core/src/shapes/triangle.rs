@@ -64,6 +64,14 @@ pub struct Triangle<R> {
 }
 
 impl<R: Copy> Triangle<R> {
+    /// The shape's name as scene files spell it.
+    pub const KIND: &'static str = "triangle";
+
+    /// [`Self::KIND`], for a value.
+    pub const fn kind(&self) -> &'static str {
+        Self::KIND
+    }
+
     /// A triangle from its vertices and optional vertex normals.
     pub const fn new(vertices: [Vec3<R>; 3], normals: Option<[Vec3<R>; 3]>) -> Self {
         Self { vertices, normals }
