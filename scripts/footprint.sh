@@ -156,7 +156,7 @@ scanline=$((3 * size))
   echo "| \`f32::sqrt\` on \`thumbv7em-none-eabihf\` | instructions/pixel | flash |"
   echo "|---|---:|---:|"
   echo "| \`libm::sqrtf\` (software; core feature \`libm-sqrt\`) | $(n "${fig[$m4.libm.instructions_per_pixel]%.*}") | $(n "${fig[$m4.libm.flash_bytes]}") |"
-  echo "| \`VSQRT.F32\` (\`core/src/hw_sqrt.rs\`, the default) | $(n "${fig[$m4.f32.instructions_per_pixel]%.*}") | $(n "${fig[$m4.f32.flash_bytes]}") |"
+  echo "| \`VSQRT.F32\` (\`core/src/num/hw_sqrt.rs\`, the default) | $(n "${fig[$m4.f32.instructions_per_pixel]%.*}") | $(n "${fig[$m4.f32.flash_bytes]}") |"
   echo
   echo "Both are correctly rounded, so the pictures are the same bytes (checked above, and by"
   echo "\`examples/firmware/src/bin/sqrt-check.rs\` on 17 million inputs under QEMU)."
@@ -199,7 +199,7 @@ scanline=$((3 * size))
   echo
   echo "## The lecture renderer (\`examples/scenes/$lecture.toml\`, ${lecture_size}², depth 5, one ray a pixel)"
   echo
-  echo "\`cardray::WorldRenderer\` over the baked \`World\` (8 objects, one of each primitive, three"
+  echo "\`whitted::Renderer\` over the baked \`World\` (8 objects, one of each primitive, three"
   echo "with transforms; a point and a directional light; \`SAMPLES=1\`: regular sampling, one ray"
   echo "through each pixel's centre). The scene uses every primitive, so the firmware carries"
   echo "them all, and the look-at camera's \`f64\` \`tan\`: flash is larger than minray's."

@@ -12,16 +12,16 @@
 //!     set the pixel to the nearest recorded colour
 //! ```
 //!
-//! The eye and the screen are minray's (`core/src/camera.rs`, [`minray::Camera`]): the eye
+//! The eye and the screen are minray's (`core/src/minray/camera.rs`, [`minray::Camera`]): the eye
 //! at the origin looking along +y with z up, pixel `(x, y)` looking along
 //! `(x - W/2, (W/2) / tan(AOV/2), H/2 - y)`. The objects are the five spheres of the
 //! business card, in the card's own twelve numbers (`minray::Sphere::from_minray`, read
-//! `core/src/sphere.rs`); the hit test is `core/src/shapes/sphere.rs` (example 02).
+//! `core/src/minray/sphere.rs`); the hit test is `core/src/shapes/sphere.rs` (example 02).
 //!
 //! Three panels: *hit or miss* (did the ray hit anything at all?), *nearest colour* (the
 //! lecture's algorithm exactly: the colour of the first thing hit, no lighting), and what
 //! minray itself makes of the same rays once shading, shadows, reflection and refraction
-//! are added (`core/src/classic.rs`; the rest of this series builds those up one by one).
+//! are added (`core/src/minray/tracer.rs`; the rest of this series builds those up one by one).
 //! The two big spheres of the card are its lights; they sit behind the eye, so no ray of
 //! this picture meets them.
 //!

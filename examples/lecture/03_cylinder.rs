@@ -19,7 +19,7 @@
 //! Read `core/src/shapes/cylinder.rs` beside this: `Cylinder::new(radius, Extent)`, with
 //! `Extent::Infinite` or `Extent::Capped { z_min, z_max }`. The side normal is the
 //! lecture's `N = (x, y, 0)`; the caps' are `∓z`. The last two panels are rendered by the
-//! core's renderer (`core/src/whitted.rs`) with one light and a floor at `z = -1`. The
+//! core's renderer (`core/src/whitted/tracer.rs`) with one light and a floor at `z = -1`. The
 //! example also solves the textbook quadratic itself and prints how closely the core's
 //! hits agree.
 //!

@@ -17,8 +17,8 @@
 //! `(1/a, 1/b, 1/c)`.
 //!
 //! Panels: the cylinder "as it sees itself" (local, its own camera); "as the world sees
-//! it", normals from the core's `whitted::Object::intersect` (read `core/src/transform.rs` and
-//! `core/src/object.rs` beside this); and the same hits with the normal taken by `T`
+//! it", normals from the core's `whitted::Object::intersect` (read `core/src/geom/transform.rs` and
+//! `core/src/whitted/object.rs` beside this); and the same hits with the normal taken by `T`
 //! itself, which is wrong for any non-uniform scale: the highlight and the shading slide
 //! round the ellipse (the fourth panel maps the angle between the two). All panels use
 //! one shading formula (example 08's Phong terms) and one light.

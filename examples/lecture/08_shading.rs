@@ -21,8 +21,8 @@
 //!
 //! The panels render one scene four times through the core's renderer, with materials
 //! that keep one term each (`whitted::Material`'s `ambient`, `diffuse`, `specular`,
-//! `shininess`; read `core/src/material.rs` and `WhittedTracer::direct` in
-//! `core/src/whitted.rs`), then all three. The spheres' exponents are `n` = 5, 30 and
+//! `shininess`; read `core/src/whitted/material.rs` and `whitted::Tracer::direct` in
+//! `core/src/whitted/tracer.rs`), then all three. The spheres' exponents are `n` = 5, 30 and
 //! 300, left to right. The core includes the optional shadow test, so the diffuse panel
 //! already shows shadows (example 09). The example checks, pixel by pixel with
 //! `whitted::Renderer::radiance`, that the last panel is exactly the sum of the first three.

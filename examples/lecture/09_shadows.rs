@@ -20,8 +20,8 @@
 //! noisy penumbra; more make it smooth, at `k^2` times the shadow rays ("num shadow rays"
 //! is one of the factors of the lecture's running time).
 //!
-//! Read `WhittedTracer::direct` and `occluded` in `core/src/whitted.rs`, and
-//! `core/src/light.rs`, beside this. The example prints each panel's render time.
+//! Read `whitted::Tracer::direct` and `occluded` in `core/src/whitted/tracer.rs`, and
+//! `core/src/whitted/light.rs`, beside this. The example prints each panel's render time.
 //!
 //! Run: `cargo run --release --example 09-shadows`
 

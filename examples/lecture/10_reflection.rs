@@ -18,9 +18,9 @@
 //! checkerboard of `Polygon`s (example 04) on a `Plane`, and a blue wall behind the
 //! camera shows only in the mirrors.
 //!
-//! Read `WhittedTracer::trace` and `reflect` in `core/src/whitted.rs` beside this; the
+//! Read `whitted::Tracer::trace` and `reflect` in `core/src/whitted/tracer.rs` beside this; the
 //! mirror material is `whitted::Material::mirror()` with a little tint and a highlight
-//! (`core/src/material.rs`). The example prints each depth's render time.
+//! (`core/src/whitted/material.rs`). The example prints each depth's render time.
 //!
 //! Run: `cargo run --release --example 10-reflection`
 

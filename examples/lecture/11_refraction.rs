@@ -28,8 +28,8 @@
 //! side faces shine like mirrors from inside. A sphere never does this: a ray that got in
 //! meets the surface again at the angle it entered, below the critical angle.
 //!
-//! Read the `transmission` branch of `WhittedTracer::trace` in `core/src/whitted.rs` and
-//! `whitted::Material::glass` in `core/src/material.rs` beside this.
+//! Read the `transmission` branch of `whitted::Tracer::trace` in `core/src/whitted/tracer.rs` and
+//! `whitted::Material::glass` in `core/src/whitted/material.rs` beside this.
 //!
 //! Run: `cargo run --release --example 11-refraction`
 

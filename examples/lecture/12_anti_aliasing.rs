@@ -24,8 +24,8 @@
 //! 3 x 3 spends about what adaptive sampling does, and the last panel shows where
 //! adaptive sampling spent its rays (`whitted::Renderer::radiance` returns the count). The example
 //! prints the camera rays per pixel each method took (`RenderStats::samples`) and its
-//! time. Read `core/src/sampling.rs` and `whitted::Renderer::radiance` and `adaptive` in
-//! `core/src/world_render.rs` beside this.
+//! time. Read `core/src/whitted/sampling.rs` and `whitted::Renderer::radiance` and `adaptive` in
+//! `core/src/whitted/renderer.rs` beside this.
 //!
 //! Run: `cargo run --release --example 12-anti-aliasing`
 

@@ -20,7 +20,7 @@
 //! and the farthest sphere in each panel.
 //!
 //! Panels: a pinhole (`aperture = 0`), then the lens focused on the nearest sphere, then
-//! on the farthest. Read `CameraRays::ray` and `concentric_disc` in `core/src/look_at.rs`
+//! on the farthest. Read `CameraRays::ray` and `concentric_disc` in `core/src/whitted/camera.rs`
 //! beside this (`whitted::LookAt { aperture, focus_distance, .. }`).
 //!
 //! Run: `cargo run --release --example 13-depth-of-field`
