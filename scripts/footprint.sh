@@ -50,6 +50,21 @@ measure() {
 # thousands separators (no locale needed)
 n() { sed -e ':a' -e 's/\([0-9]\)\([0-9]\{3\}\)\($\|,\)/\1,\2\3/' -e 'ta' <<<"$1"; }
 kb() { awk -v b="$1" 'BEGIN { printf "%.1f KB", b / 1024 }'; }
+# Table cells " a | b |" of run $1's figures named by the rest: ipp (instructions a pixel,
+# whole), flash, ram (as it is), stack.
+cells() {
+  local k=$1 f v out=""
+  shift
+  for f; do
+    case $f in
+      ipp) v=$(n "${fig[$k.instructions_per_pixel]%.*}") ;;
+      ram) v=${fig[$k.ram_bytes]} ;;
+      *) v=$(n "${fig[$k.${f}_bytes]}") ;;
+    esac
+    out+=" $v |"
+  done
+  printf '%s' "$out"
+}
 
 symbols=
 for t in "${targets[@]}"; do
@@ -116,7 +131,7 @@ scanline=$((3 * size))
   for t in "${targets[@]}"; do
     k=$t.f32 s=$t.small
     total=$((fig[$k.ram_bytes] + fig[$k.stack_bytes]))
-    echo "| \`$t\` (${board[$t]}) | ${float[$t]} | $(n "${fig[$k.instructions_per_pixel]%.*}") | $(n "${fig[$k.flash_bytes]}") | ${fig[$k.ram_bytes]} | $(n "${fig[$k.stack_bytes]}") | $(n $total) | $(n "${fig[$s.flash_bytes]}") | $(n "${fig[$s.instructions_per_pixel]%.*}") |"
+    echo "| \`$t\` (${board[$t]}) | ${float[$t]} |$(cells "$k" ipp flash ram stack) $(n $total) |$(cells "$s" flash ipp)"
   done
   echo
   budget=$((2048 + scanline))
@@ -171,7 +186,7 @@ scanline=$((3 * size))
   echo "|---|---:|---:|---:|"
   for t in "${targets[@]}"; do
     k=$t.f64
-    echo "| \`$t\` | $(n "${fig[$k.instructions_per_pixel]%.*}") | $(n "${fig[$k.flash_bytes]}") | $(n "${fig[$k.stack_bytes]}") |"
+    echo "| \`$t\` |$(cells "$k" ipp flash stack)"
   done
   echo
   echo "## Number formats and maths (minray, ${size}², depth 3)"
@@ -208,7 +223,7 @@ scanline=$((3 * size))
   echo "|---|---:|---:|---:|---:|---:|---:|---:|"
   for t in "${targets[@]}"; do
     k=$t.lecture q=$t.lectureq16
-    echo "| \`$t\` | $(n "${fig[$k.instructions_per_pixel]%.*}") | $(n "${fig[$k.flash_bytes]}") | ${fig[$k.ram_bytes]} | $(n "${fig[$k.stack_bytes]}") | $(n "${fig[$q.instructions_per_pixel]%.*}") | $(n "${fig[$q.flash_bytes]}") | $(n "${fig[$q.stack_bytes]}") |"
+    echo "| \`$t\` |$(cells "$k" ipp flash ram stack)$(cells "$q" ipp flash stack)"
   done
   echo
   echo "## Only the scene's primitives (f32, ${lecture_size}²)"
