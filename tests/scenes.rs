@@ -25,6 +25,7 @@
 
 use std::path::{Path, PathBuf};
 
+use cardray::output::Difference;
 use cardray::{PixelRenderer, Real, Rgb8, whitted};
 use cardray_host::parallel::{Threads, render_pixels};
 use cardray_host::scene_file::{self, AnyScene, WorldFile};
@@ -112,16 +113,6 @@ fn save_png(path: &Path, settings: &whitted::Settings, rgb: &[u8]) {
     .unwrap();
 }
 
-/// Channel differences: (largest, mean, share within 2 levels).
-fn difference(a: &[u8], b: &[u8]) -> (u8, f64, f64) {
-    assert_eq!(a.len(), b.len());
-    let d: Vec<u8> = a.iter().zip(b).map(|(x, y)| x.abs_diff(*y)).collect();
-    let max = d.iter().copied().max().unwrap_or(0);
-    let mean = d.iter().map(|&v| f64::from(v)).sum::<f64>() / d.len() as f64;
-    let within = d.iter().filter(|&&v| v <= 2).count() as f64 / d.len() as f64;
-    (max, mean, within)
-}
-
 fn check_golden(name: &str) {
     let file = load(name);
     let settings = small(&file);
@@ -152,13 +143,8 @@ fn check_golden(name: &str) {
     }
     if expected.as_raw() != &rgb {
         save_png(&actual_path, &settings, &rgb);
-        let (max, mean, _) = difference(expected.as_raw(), &rgb);
-        let pixels = expected
-            .as_raw()
-            .chunks(3)
-            .zip(rgb.chunks(3))
-            .filter(|(a, b)| a != b)
-            .count();
+        let d = Difference::of_bytes(expected.as_raw(), &rgb).expect("sizes checked above");
+        let (max, mean, pixels) = (d.max(), d.mean(), d.pixels_off_by_more_than(0));
         panic!(
             "{name}: {pixels} of {} pixels differ from {} (largest channel difference {max}, \
              mean {mean:.3}); the render is at {}. If the change is meant, run \
@@ -266,7 +252,8 @@ fn f32_is_close_to_f64() {
         let settings = small(&file);
         let a = render::<f64>(&file, &settings, Threads::AllCores);
         let b = render::<f32>(&file, &settings, Threads::AllCores);
-        let (max, mean, within) = difference(&a, &b);
+        let d = Difference::of_bytes(&a, &b).expect("pictures of one size");
+        let (max, mean, within) = (d.max(), d.mean(), d.share_of_channels_within(2));
         report.push(format!(
             "{name}: largest {max}, mean {mean:.3}, within 2 levels {:.2} %",
             within * 100.0
@@ -304,7 +291,8 @@ fn fast_maths_is_close_to_exact() {
                 render::<cardray::Fast<f32>>(&file, &settings, Threads::AllCores),
             ),
         ] {
-            let (max, mean, within) = difference(&exact, &fast);
+            let d = Difference::of_bytes(&exact, &fast).expect("pictures of one size");
+            let (max, mean, within) = (d.max(), d.mean(), d.share_of_channels_within(2));
             eprintln!(
                 "{name}, {format}: largest {max}, mean {mean:.4}, within 2 levels {:.3} %",
                 within * 100.0
