@@ -3,20 +3,12 @@
 //! measured 2026-12-12 on x86_64; the formats are integer-only, so they are the same on every
 //! target); `cargo test --test fixed_point -- --ignored --nocapture` prints the tables again.
 
-use cardray::shapes::{Plane, Shape, Sphere as ShapeSphere};
-use cardray::{
-    FnSink, PixelRenderer, Q16_16, Q32_32, Real, Rgb8, SceneError, Vec3, minray, whitted,
-};
+mod common;
 
-/// The lecture listing's five spheres (the crate's doc example).
-const LISTING: [minray::Sphere<f64>; 5] = [
-    minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-    minray::Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
-    minray::Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
-    minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
-    minray::Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
-];
-const AMBIENT: Vec3<f64> = Vec3::new(0.02, 0.02, 0.02);
+use cardray::output::Difference;
+use cardray::shapes::{Plane, Shape};
+use cardray::{FnSink, PixelRenderer, Q16_16, Q32_32, Real, Rgb8, SceneError, Vec3, minray};
+use common::{AMBIENT, LISTING};
 
 /// The listing's scene with every coordinate and radius times `s` (the eye stays at the
 /// origin, so the picture is the same in exact arithmetic).
@@ -56,6 +48,7 @@ fn render<R: Real>(
     try_render::<R>(spheres, size, variant).unwrap()
 }
 
+/// The picture through the pipeline's own row loop (`render_rows`), as a host would.
 fn collect<P: PixelRenderer>(renderer: &P) -> Vec<Rgb8> {
     let mut out = Vec::new();
     let mut row = vec![Rgb8::default(); renderer.width() as usize];
@@ -84,25 +77,14 @@ struct Error {
     over2: f64,
 }
 
+/// The measures of the difference between two pictures.
 fn compare(a: &[Rgb8], b: &[Rgb8]) -> Error {
-    assert_eq!(a.len(), b.len());
-    let (mut squares, mut sum, mut max, mut over) = (0.0, 0.0, 0u8, 0usize);
-    for (p, q) in a.iter().zip(b) {
-        let d = [p.r.abs_diff(q.r), p.g.abs_diff(q.g), p.b.abs_diff(q.b)];
-        for &c in &d {
-            squares += f64::from(c) * f64::from(c);
-            sum += f64::from(c);
-            max = max.max(c);
-        }
-        over += usize::from(d.iter().any(|&c| c > 2));
-    }
-    let n = (a.len() * 3) as f64;
-    let mse = squares / n;
+    let d = Difference::of(a, b).expect("pictures of one size");
     Error {
-        psnr: 10.0 * (255.0 * 255.0 / mse).log10(),
-        mean: sum / n,
-        max,
-        over2: over as f64 / a.len() as f64,
+        psnr: d.psnr_db(),
+        mean: d.mean(),
+        max: d.max(),
+        over2: 1.0 - d.share_of_pixels_within(2),
     }
 }
 
@@ -247,54 +229,14 @@ fn out_of_range_scenes_get_a_clear_error() {
     ));
 }
 
-/// The lecture renderer's simplest scene in format `R`: a red sphere with a highlight and a
-/// little mirror on a grey plane, under a point light, seen from above the plane.
+/// The lecture renderer's simplest scene in format `R` (`common::ball_on_floor`, the ball
+/// diffuse 0.7) on the plane `z = 0`.
 fn world_picture<R: Real>(size: u32) -> Vec<Rgb8> {
-    let v = |x: f64, y: f64, z: f64| Vec3::from_f64(Vec3::new(x, y, z));
-    let r = R::from_f64;
-    let materials = [
-        whitted::Material {
-            ambient: r(0.2),
-            ..whitted::Material::matte(v(0.6, 0.6, 0.6))
-        },
-        whitted::Material {
-            colour: v(0.9, 0.2, 0.1),
-            ambient: r(0.2),
-            diffuse: r(0.7),
-            specular: r(0.5),
-            shininess: 20,
-            reflection: r(0.2),
-            transmission: R::ZERO,
-            refractive_index: R::ONE,
-        },
-    ];
-    let objects = [
-        whitted::Object::new(Shape::Plane(Plane::new(Vec3::ZERO, v(0.0, 0.0, 1.0))), 0),
-        whitted::Object::new(Shape::Sphere(ShapeSphere::new(v(0.0, 0.0, 1.0), R::ONE)), 1),
-    ];
-    let lights = [whitted::Light::Point {
-        position: v(3.0, -3.0, 6.0),
-        colour: v(1.0, 1.0, 1.0),
-    }];
-    let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(
-        v(0.0, -6.0, 2.0),
-        v(0.0, 0.0, 1.0),
-        v(0.0, 0.0, 1.0),
-        40.0,
+    let floor = Shape::Plane(Plane::new(
+        Vec3::<R>::ZERO,
+        Vec3::from_f64(Vec3::new(0.0, 0.0, 1.0)),
     ));
-    let world = whitted::World::new(
-        &objects,
-        &materials,
-        &lights,
-        camera,
-        v(0.2, 0.2, 0.2),
-        v(0.1, 0.1, 0.3),
-    );
-    let settings = whitted::Settings {
-        depth: 3,
-        ..whitted::Settings::new(size, size)
-    };
-    collect(&whitted::Renderer::new(&world, &settings).unwrap())
+    common::ball_on_floor(floor, 0.7, size)
 }
 
 #[test]

@@ -1,5 +1,7 @@
 //! Known-answer tests of the lecture's renderer: pictures whose right answer is analytic.
 
+mod common;
+
 use cardray::shapes::{Shape, Sphere};
 use cardray::{PixelRenderer, Rgb8, Vec3, whitted};
 
@@ -21,18 +23,25 @@ fn camera() -> whitted::Camera<f64> {
     ))
 }
 
-/// Directions spread evenly over the sphere (a Fibonacci lattice).
-fn fibonacci_directions(n: usize) -> Vec<Vec3<f64>> {
-    let golden = std::f64::consts::PI * (3.0 - 5.0_f64.sqrt());
-    (0..n)
-        .map(|i| {
-            let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
-            let r = (1.0 - z * z).sqrt();
-            let phi = golden * i as f64;
-            Vec3::new(r * phi.cos(), r * phi.sin(), z)
-        })
-        .collect()
+/// A unit sphere at the origin (material 0) seen by [`camera`], no ambient or background.
+fn unit_sphere_world<'a>(
+    materials: &'a [whitted::Material<f64>],
+    lights: &'a [whitted::Light<f64>],
+) -> whitted::World<'a, f64> {
+    whitted::World::new(
+        &UNIT_SPHERE,
+        materials,
+        lights,
+        camera(),
+        Vec3::ZERO,
+        Vec3::ZERO,
+    )
 }
+
+const UNIT_SPHERE: [whitted::Object<'static, f64>; 1] = [whitted::Object::new(
+    Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)),
+    0,
+)];
 
 #[test]
 fn furnace_diffuse_sphere_under_uniform_light_is_uniform() {
@@ -43,7 +52,7 @@ fn furnace_diffuse_sphere_under_uniform_light_is_uniform() {
     // uniformly white (255), and in particular no point may be darkened by its own shadow
     // rays (self-intersection) or by a wrong normal.
     let n = 4000;
-    let lights: Vec<whitted::Light<f64>> = fibonacci_directions(n)
+    let lights: Vec<whitted::Light<f64>> = common::fibonacci(n)
         .into_iter()
         .map(|d| whitted::Light::Directional {
             direction: d,
@@ -51,18 +60,7 @@ fn furnace_diffuse_sphere_under_uniform_light_is_uniform() {
         })
         .collect();
     let materials = [diffuse(WHITE)];
-    let objects = [whitted::Object::new(
-        Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)),
-        0,
-    )];
-    let world = whitted::World::new(
-        &objects,
-        &materials,
-        &lights,
-        camera(),
-        Vec3::ZERO,
-        Vec3::ZERO,
-    );
+    let world = unit_sphere_world(&materials, &lights);
     let renderer = whitted::Renderer::new(&world, &whitted::Settings::new(24, 24)).unwrap();
     let mut seen = 0;
     let (mut lo, mut hi) = (f64::MAX, f64::MIN);
@@ -96,18 +94,7 @@ fn lambert_sphere_under_one_light_matches_the_analytic_shading() {
     }];
     let colour = Vec3::new(0.9, 0.6, 0.3);
     let materials = [diffuse(colour)];
-    let objects = [whitted::Object::new(
-        Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)),
-        0,
-    )];
-    let world = whitted::World::new(
-        &objects,
-        &materials,
-        &lights,
-        camera(),
-        Vec3::ZERO,
-        Vec3::ZERO,
-    );
+    let world = unit_sphere_world(&materials, &lights);
     let (w, h) = (40, 30);
     let renderer = whitted::Renderer::new(&world, &whitted::Settings::new(w, h)).unwrap();
     // The camera's rays, independently: eye (0,-5,0), forward +y, right +x, up +z.
@@ -221,18 +208,7 @@ fn sample_counts_are_reported() {
         colour: WHITE,
     }];
     let materials = [whitted::Material::matte(WHITE)];
-    let objects = [whitted::Object::new(
-        Shape::Sphere(Sphere::new(Vec3::ZERO, 1.0)),
-        0,
-    )];
-    let world = whitted::World::new(
-        &objects,
-        &materials,
-        &lights,
-        camera(),
-        Vec3::ZERO,
-        Vec3::ZERO,
-    );
+    let world = unit_sphere_world(&materials, &lights);
     let count = |sampling| {
         let r = whitted::Renderer::new(
             &world,
