@@ -607,24 +607,30 @@ fn angles_of_view_where_maths_libraries_disagree() {
     aov_cases().iter().for_each(assert_identical_to_oracle);
 }
 
-/// The f32 figures for test1's scene at 512 x 512: (largest difference, pixels with any
-/// channel off by more than 2).
+/// Pixels of a 512 x 512 picture.
+const PIXELS: usize = 512 * 512;
+
+/// The f32 figures for test1's scene at 512 x 512, printed: (largest difference, pixels
+/// with any channel off by more than 2).
 fn f32_against_f64(variant: minray::Variant, hits: minray::HitStrategy) -> (u8, usize) {
     let file = load(&minray_h());
     let wide = cardray::<f64>(&file, 512, variant, minray::HitStrategy::Original);
     let narrow = cardray::<f32>(&file, 512, variant, hits);
     let d = Difference::of_bytes(&wide, &narrow).expect("same size");
-    (d.max(), d.pixels_off_by_more_than(2) as usize)
+    let (max, off) = (d.max(), d.pixels_off_by_more_than(2) as usize);
+    eprintln!(
+        "f32 {hits:?}, {}: max {max}, {off} of {PIXELS} pixels off by more than 2",
+        variant.name()
+    );
+    (max, off)
 }
 
 #[test]
 fn f32_with_robust_hits_stays_within_two_of_f64() {
-    const PIXELS: usize = 512 * 512;
     // test1's scene (the card's constants): the bound is 99.9 % of pixels within 2.
     // Measured 2026-12-12: 10 of 262144 pixels off by more than 2 (largest 29), all on
     // silhouette and shadow edges.
-    let (max, off) = f32_against_f64(minray::Variant::Card, minray::HitStrategy::Robust);
-    eprintln!("f32 robust, card: max {max}, {off} of {PIXELS} pixels off by more than 2");
+    let (_, off) = f32_against_f64(minray::Variant::Card, minray::HitStrategy::Robust);
     assert!(
         off * 1000 <= PIXELS,
         "card: {off} pixels off by more than 2"
@@ -633,14 +639,12 @@ fn f32_with_robust_hits_stays_within_two_of_f64() {
 
 #[test]
 fn f32_in_the_listing_constants_is_bounded_by_its_sky() {
-    const PIXELS: usize = 512 * 512;
     // The listing's sky quirk starts rays ~10000 units away, where whether a sphere behind
     // counts as hit depends on the last bits of numbers near 10000 (ARCHITECTURE.md). That
     // decision differs between f32 and f64 on a few percent of the pixels, in regions seen
     // through two bounces. Measured 2026-12-12: 10129 pixels (3.9 %) off by more than 2 at
     // depth 3; 2581 at depth 2. The bound guards against anything worse creeping in.
-    let (max, off) = f32_against_f64(minray::Variant::Listing, minray::HitStrategy::Robust);
-    eprintln!("f32 robust, listing: max {max}, {off} of {PIXELS} pixels off by more than 2");
+    let (_, off) = f32_against_f64(minray::Variant::Listing, minray::HitStrategy::Robust);
     assert!(
         off * 100 <= PIXELS * 5,
         "listing: {off} pixels off by more than 2"
@@ -654,10 +658,6 @@ fn f32_with_the_original_arithmetic_gets_shadow_acne() {
     // (28 %), largest 191.
     for variant in [minray::Variant::Card, minray::Variant::Listing] {
         let (max, off) = f32_against_f64(variant, minray::HitStrategy::Original);
-        eprintln!(
-            "f32 original, {}: max {max}, {off} pixels off by more than 2",
-            variant.name()
-        );
         assert!(
             off > 50_000 && max > 150,
             "expected acne, got {off} pixels, max {max}"
@@ -667,7 +667,7 @@ fn f32_with_the_original_arithmetic_gets_shadow_acne() {
 
 #[test]
 fn correctly_rounded_tan_agrees_with_the_c_library() {
-    // The camera's tan is correctly rounded (core/src/exact_tan.rs); the oracle uses the C
+    // The camera's tan is correctly rounded (core/src/num/exact_tan.rs); the oracle uses the C
     // library's (`f64::tan` here is the platform's, glibc on Linux). glibc's tan is not
     // correctly rounded everywhere: of the 1799 angles 0.1, 0.2, ... 179.9 degrees it
     // returns the other neighbour of the true value at these five, where the true value

@@ -337,47 +337,23 @@ fn print_tables() {
                 e.psnr, e.mean, e.max, e.over2
             )
         }
+        type Row = fn(minray::Variant) -> String;
+        let rows: [(&str, Row); 10] = [
+            ("f32/0", against::<Fast<f32, 0>, f32>),
+            ("f32/1", against::<Fast<f32, 1>, f32>),
+            ("f32/2", against::<Fast<f32, 2>, f32>),
+            ("f32/3", against::<Fast<f32, 3>, f32>),
+            ("q16/2", against::<Fast<Q16_16, 2>, Q16_16>),
+            ("q16/3", against::<Fast<Q16_16, 3>, Q16_16>),
+            ("q32/2", against::<Fast<Q32_32, 2>, Q32_32>),
+            ("q32/3", against::<Fast<Q32_32, 3>, Q32_32>),
+            ("f64/2", against::<Fast<f64, 2>, f64>),
+            ("f64/3", against::<Fast<f64, 3>, f64>),
+        ];
         for variant in [minray::Variant::Card, minray::Variant::Listing] {
-            println!(
-                "{variant:?} fast f32/0 {}",
-                against::<Fast<f32, 0>, f32>(variant)
-            );
-            println!(
-                "{variant:?} fast f32/1 {}",
-                against::<Fast<f32, 1>, f32>(variant)
-            );
-            println!(
-                "{variant:?} fast f32/2 {}",
-                against::<Fast<f32, 2>, f32>(variant)
-            );
-            println!(
-                "{variant:?} fast f32/3 {}",
-                against::<Fast<f32, 3>, f32>(variant)
-            );
-            println!(
-                "{variant:?} fast q16/2 {}",
-                against::<Fast<Q16_16, 2>, Q16_16>(variant)
-            );
-            println!(
-                "{variant:?} fast q16/3 {}",
-                against::<Fast<Q16_16, 3>, Q16_16>(variant)
-            );
-            println!(
-                "{variant:?} fast q32/2 {}",
-                against::<Fast<Q32_32, 2>, Q32_32>(variant)
-            );
-            println!(
-                "{variant:?} fast q32/3 {}",
-                against::<Fast<Q32_32, 3>, Q32_32>(variant)
-            );
-            println!(
-                "{variant:?} fast f64/2 {}",
-                against::<Fast<f64, 2>, f64>(variant)
-            );
-            println!(
-                "{variant:?} fast f64/3 {}",
-                against::<Fast<f64, 3>, f64>(variant)
-            );
+            for (label, row) in rows {
+                println!("{variant:?} fast {label} {}", row(variant));
+            }
         }
     }
 }

@@ -51,33 +51,22 @@ fn fixed_limits<R: Real>() -> (f64, f64) {
 /// The lecture's renderer in format `R`: a sphere of radius `d / 10` at distance `d`, lit
 /// from above, 16 x 16. `whitted::Renderer::new` is where a range check would refuse it.
 fn far_world<R: Real>(d: f64) -> Result<Vec<Rgb8>, SceneError> {
-    let objects = [whitted::Object::new(
+    let sphere = whitted::Object::new(
         Shape::Sphere(ShapeSphere::new(v::<R>(0.0, d, 0.0), R::from_f64(d / 10.0))),
         0,
-    )];
-    let materials = [whitted::Material::matte(v::<R>(0.8, 0.8, 0.8))];
-    let lights = [whitted::Light::Point {
-        position: v::<R>(0.0, 0.0, d / 10.0 * 3.0),
-        colour: v(1.0, 1.0, 1.0),
-    }];
+    );
     let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(
         Vec3::ZERO,
         v::<R>(0.0, 1.0, 0.0),
         v(0.0, 0.0, 1.0),
         20.0,
     ));
-    let world = whitted::World::new(
-        &objects,
-        &materials,
-        &lights,
-        camera,
-        v(0.1, 0.1, 0.1),
-        v(0.0, 0.0, 1.0),
-    );
-    Ok(common::pixels(&whitted::Renderer::new(
-        &world,
-        &whitted::Settings::new(16, 16),
-    )?))
+    grey_object_world(sphere, v(0.0, 0.0, d / 10.0 * 3.0), camera, |world| {
+        Ok(common::pixels(&whitted::Renderer::new(
+            world,
+            &whitted::Settings::new(16, 16),
+        )?))
+    })
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! What the failure modes share: small vector helpers, a deterministic generator, the
-//! surface offset, and minray's hit test.
+//! surface offset, minray's hit test, and a one-object world.
 
-use cardray::{Real, Vec3, minray};
+use cardray::{Real, Vec3, minray, whitted};
 
 pub(crate) fn v<R: Real>(x: f64, y: f64, z: f64) -> Vec3<R> {
     Vec3::from_f64(Vec3::new(x, y, z))
@@ -91,4 +91,29 @@ pub(crate) fn half_decades(from: i32, to: i32) -> impl Iterator<Item = f64> {
 /// `10^k`, exactly as the literal `1ek` reads (`powi` underflows to 0 below 1e-308).
 pub(crate) fn pow10(k: i32) -> f64 {
     format!("1e{k}").parse().unwrap()
+}
+
+/// One grey matte object (material 0) under a white point light at `light`, seen through
+/// `camera`, with ambient 0.1 and a blue background: `f` gets the world.
+pub(crate) fn grey_object_world<R: Real, T>(
+    object: whitted::Object<'_, R>,
+    light: Vec3<R>,
+    camera: whitted::Camera<R>,
+    f: impl FnOnce(&whitted::World<'_, R>) -> T,
+) -> T {
+    let objects = [object];
+    let materials = [whitted::Material::matte(v::<R>(0.8, 0.8, 0.8))];
+    let lights = [whitted::Light::Point {
+        position: light,
+        colour: v(1.0, 1.0, 1.0),
+    }];
+    let world = whitted::World::new(
+        &objects,
+        &materials,
+        &lights,
+        camera,
+        v(0.1, 0.1, 0.1),
+        v(0.0, 0.0, 1.0),
+    );
+    f(&world)
 }

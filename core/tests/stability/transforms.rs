@@ -129,41 +129,29 @@ fn flattened_picture<R: Real>(s: f64) -> Option<(usize, usize)> {
         [0.0, 0.0, s, 0.0],
     ])
     .ok()?;
-    let objects = [whitted::Object::transformed(
+    let flattened = whitted::Object::transformed(
         Shape::Sphere(ShapeSphere::new(Vec3::ZERO, R::ONE)),
         geom::Transform::<R>::from_f64(&t),
         0,
-    )];
-    let materials = [whitted::Material::matte(v::<R>(0.8, 0.8, 0.8))];
-    let lights = [whitted::Light::Point {
-        position: v::<R>(1.0, 2.0, 5.0),
-        colour: v(1.0, 1.0, 1.0),
-    }];
+    );
     let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(
         v::<R>(0.0, 0.0, 4.0),
         Vec3::ZERO,
         v(0.0, 1.0, 0.0),
         40.0,
     ));
-    let background = v::<R>(0.0, 0.0, 1.0);
-    let world = whitted::World::new(
-        &objects,
-        &materials,
-        &lights,
-        camera,
-        v(0.1, 0.1, 0.1),
-        background,
-    );
-    let renderer = whitted::Renderer::new(&world, &whitted::Settings::new(32, 32)).ok()?;
-    let (mut nan, mut covered) = (0, 0);
-    for y in 0..32 {
-        for x in 0..32 {
-            let (c, _) = renderer.radiance(x, y);
-            nan += usize::from(!c.is_finite());
-            covered += usize::from(c != background);
+    grey_object_world(flattened, v(1.0, 2.0, 5.0), camera, |world| {
+        let renderer = whitted::Renderer::new(world, &whitted::Settings::new(32, 32)).ok()?;
+        let (mut nan, mut covered) = (0, 0);
+        for y in 0..32 {
+            for x in 0..32 {
+                let (c, _) = renderer.radiance(x, y);
+                nan += usize::from(!c.is_finite());
+                covered += usize::from(c != world.background);
+            }
         }
-    }
-    Some((nan, covered))
+        Some((nan, covered))
+    })
 }
 
 #[test]
