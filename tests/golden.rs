@@ -566,13 +566,14 @@ fn oracle_facts_cover_every_case() {
 
 #[test]
 fn heckbert_1987_picture_within_one() {
-    let ours = ours(&card_cases()[0]);
+    let case = &card_cases()[0];
+    let ours = ours(case);
     // Always: the picture is the oracle's (its hash is stored), whose distance from test1.ap
     // oracle.txt records. The oracle's own figure (NOTES.md): 1120 of 3072 channels are 1
     // off. Matching it exactly says we reproduce the original program, not merely come close
     // to the picture.
     if let Some(facts) = stored() {
-        assert_eq!(sha256(&ours), facts.picture(&card_cases()[0]));
+        assert_eq!(sha256(&ours), facts.picture(case));
         assert_eq!((facts.test1_max, facts.test1_channels_off), (1, 1120));
     }
     // With ../shared: the same figures measured against test1.ap itself.
