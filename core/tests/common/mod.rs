@@ -1,24 +1,16 @@
-//! What several test files share: the lecture listing's scene, the lecture renderer's ball
-//! on a floor, directions over the sphere, and a picture from any renderer. Each test file
-//! that uses it says `mod common;` (the stability suite `#[path = "../common/mod.rs"]`).
+//! What several test files share: the lecture listing's scene (from the core), the lecture
+//! renderer's ball on a floor, directions over the sphere, and a picture from any renderer.
+//! Each test file that uses it says `mod common;` (the stability suite
+//! `#[path = "../common/mod.rs"]`).
 
 // Each test binary uses only part of this module.
 #![allow(dead_code)]
 
 use cardray::shapes::{Shape, Sphere};
-use cardray::{PixelRenderer, Real, Rgb8, Vec3, minray, whitted};
+use cardray::{PixelRenderer, Real, Rgb8, Vec3, whitted};
 
-/// The lecture listing's five spheres (the crate's doc example).
-pub(crate) const LISTING: [minray::Sphere<f64>; 5] = [
-    minray::Sphere::from_minray([0., 6., 0.5, 1., 1., 1., 0.9, 0.05, 0.2, 0.85, 0., 1.7]),
-    minray::Sphere::from_minray([-1., 8., -0.5, 1., 0.5, 0.2, 1., 0.7, 0.3, 0., 0.05, 1.2]),
-    minray::Sphere::from_minray([1., 8., -0.5, 0.1, 0.8, 0.8, 1., 0.3, 0.7, 0., 0., 1.2]),
-    minray::Sphere::from_minray([3., -6., 15., 1., 0.8, 1., 7., 0., 0., 0., 0.6, 1.5]),
-    minray::Sphere::from_minray([-3., -3., 12., 0.8, 1., 1., 5., 0., 0., 0., 0.5, 1.5]),
-];
-
-/// The listing's ambient colour.
-pub(crate) const AMBIENT: Vec3<f64> = Vec3::new(0.02, 0.02, 0.02);
+/// The lecture listing's five spheres and its ambient colour (`cardray::minray::listing`).
+pub(crate) use cardray::minray::listing::{AMBIENT, SPHERES as LISTING};
 
 /// Every pixel of a renderer's picture, row by row.
 pub(crate) fn pixels<P: PixelRenderer>(renderer: &P) -> Vec<Rgb8> {
