@@ -172,10 +172,19 @@ impl<R: Real> Shape<'_, R> {
     }
 
     /// Whether the ray hits the shape with `t_min < t < t_max` (the cheap path for shadow
-    /// rays: no normal is computed where a shape can avoid it).
+    /// rays: no normal is computed where a shape can avoid it). Only triangles and polygons
+    /// have a cheaper test than their `intersect`; the others share [`Self::intersect`]'s
+    /// one match, which keeps firmware smaller and faster than a match of their own `hits`
+    /// (measured: 200 bytes and 5 instructions a pixel on the M4F, `primitives.toml`).
     #[inline]
     pub fn hits(&self, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
-        each_shape!(self, s => s.hits(ray, t_min, t_max))
+        match self {
+            #[cfg(feature = "shape-triangle")]
+            Self::Triangle(s) => s.hits(ray, t_min, t_max),
+            #[cfg(feature = "shape-polygon")]
+            Self::Polygon(s) => s.hits(ray, t_min, t_max),
+            _ => self.intersect(ray, t_min, t_max).is_some(),
+        }
     }
 
     /// A box around the shape in its own coordinates; `None` for the unbounded ones
