@@ -1,23 +1,11 @@
 //! Picks the board's memory map from the target, and bakes the scene into Rust source.
 //!
-//! The scene and its settings come from environment variables, read at build time:
-//!
-//! | variable | meaning | default |
-//! |---|---|---|
-//! | `CARDRAY_SCENE` | scene file (`.h` or `.toml`); relative paths are from the repository root | `examples/scenes/minray.h` |
-//! | `CARDRAY_SIZE` | picture side N (N x N) | the scene's `SIZE` |
-//! | `CARDRAY_HEIGHT` | picture height (then `CARDRAY_SIZE` is the width) | as `CARDRAY_SIZE` |
-//! | `CARDRAY_DEPTH` | recursion depth | the scene's `DEPTH` |
-//! | `CARDRAY_REAL` | `f32`, `f64`, `q16.16` or `q32.32` | `f32` |
-//! | `CARDRAY_MATH` | `exact` or `fast` (needs the firmware's `fast-math` feature) | `exact` |
-//! | `CARDRAY_VARIANT` | minray scenes: `card` or `listing` | the scene's, else `listing` |
-//! | `CARDRAY_SAMPLING` | lecture scenes: `centre`, `regular`, `jittered` or `adaptive` | the scene's |
-//! | `CARDRAY_SAMPLES` | lecture scenes: rays per axis (regular, jittered) | the scene's |
-//! | `CARDRAY_SEED` | lecture scenes: the random seed | the scene's |
-//!
-//! The bake is `cardray_host::bake`, called as a library: the same code as `cardray bake`,
-//! and the same scene reader and conversions as `cardray render`. The scene may be a minray
-//! scene or a lecture (`model = "phong"`) scene; the baked `renderer()` picks the renderer.
+//! The scene and its settings come from `CARDRAY_*` environment variables read at build
+//! time (`CARDRAY_SCENE`, `CARDRAY_SIZE`, `CARDRAY_REAL`, ...; `docs/firmware.md` lists them
+//! with their defaults). The bake is `cardray_host::bake`, called as a library: the same code
+//! as `cardray bake`, and the same scene reader and conversions as `cardray render`. The
+//! scene may be a minray scene or a lecture (`model = "phong"`) scene; the baked
+//! `renderer()` picks the renderer.
 
 use std::env;
 use std::path::{Path, PathBuf};

@@ -1,22 +1,14 @@
 //! cardray as firmware: renders the baked scene under QEMU and streams a binary PPM through
-//! semihosting.
+//! semihosting, one row of pixel memory at a time.
 //!
-//! - The scene is `static` data baked at build time (`build.rs`, `cardray_host::bake`) from
-//!   the scene file named by `CARDRAY_SCENE`: a minray scene or a lecture (`phong`) scene,
-//!   in the number format and maths of `CARDRAY_REAL` and `CARDRAY_MATH`. The bake also
-//!   writes `renderer()`, which makes the scene's renderer (minray's `Renderer` or the
-//!   lecture's `whitted::Renderer`), so this file does not depend on which kind it is.
-//! - The picture leaves row by row on the semihosting stdout (QEMU's standard output): the
-//!   P6 header, then each row as soon as it is finished. The only pixel memory is one row.
-//! - Figures go to the semihosting stderr as `key: value` lines: the cost in instructions
-//!   (QEMU runs with `-icount shift=0`, one instruction per virtual nanosecond, read back
-//!   from an in-guest timer: SysTick on Cortex-M, `minstret` on RISC-V) and the peak stack
-//!   (painted at start-up, scanned at the end).
-//! - QEMU exits with status 0 after the last row; any failure or panic exits with non-zero.
-//!
-//! With the `panic-never` feature (release builds only), the panic handler calls a function
-//! that does not exist, so the firmware links only if the optimiser removed every path to a
-//! panic: a reachable panic is a link error naming `cardray_firmware_has_a_reachable_panic`.
+//! The scene is `static` data baked at build time (`build.rs`) with a `renderer()` that makes
+//! the scene's renderer (`minray::Renderer` or `whitted::Renderer`), so this file does not
+//! depend on which kind it is. Figures go to the semihosting stderr as `key: value` lines:
+//! instructions (QEMU's `-icount shift=0`, read back from SysTick or `minstret`) and the peak
+//! stack (painted at start-up, scanned at the end). QEMU exits with status 0 after the last
+//! row, non-zero on any failure or panic. With the `panic-never` feature the panic handler
+//! calls a function that does not exist, so the firmware links only if no panic is
+//! reachable. `docs/firmware.md` says more.
 #![no_std]
 #![no_main]
 
