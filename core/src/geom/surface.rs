@@ -21,10 +21,11 @@ pub fn reflect<R: Real>(d: Vec3<R>, n: Vec3<R>) -> Vec3<R> {
     d.add_scaled(-(k + k), n)
 }
 
-/// The unit direction of `d` refracted through a surface with unit normal `n` (facing `d`'s
+/// The direction of `d` refracted through a surface with unit normal `n` (facing `d`'s
 /// side) and index ratio `eta` (from side over to side), by Snell's law:
 /// `eta d + (eta cos_i - sqrt(k)) n` with `k = 1 - eta^2 (1 - cos_i^2)`; `None` where
-/// `k < 0`, total internal reflection.
+/// `k < 0`, total internal reflection. For a unit `d` it is a unit vector up to rounding;
+/// the caller normalises it ([`Vec3::unit`]) where it needs one exactly.
 #[inline]
 pub fn refract<R: Real>(d: Vec3<R>, n: Vec3<R>, eta: R) -> Option<Vec3<R>> {
     let cos_i = -d.dot(n);
@@ -32,7 +33,7 @@ pub fn refract<R: Real>(d: Vec3<R>, n: Vec3<R>, eta: R) -> Option<Vec3<R>> {
     if k < R::ZERO {
         return None;
     }
-    Some((d * eta).add_scaled(eta * cos_i - k.sqrt(), n).unit())
+    Some((d * eta).add_scaled(eta * cos_i - k.sqrt(), n))
 }
 
 #[cfg(test)]
@@ -45,12 +46,15 @@ mod tests {
         assert_eq!(r, Vec3::new(1.0, 1.0, 0.0));
         let up = Vec3::new(0.0_f64, 1.0, 0.0);
         // Straight in: no bending, whatever the ratio.
-        assert_eq!(refract(Vec3::new(0.0, -1.0, 0.0), up, 1.0 / 1.5), Some(-up));
+        let straight = refract(Vec3::new(0.0, -1.0, 0.0), up, 1.0 / 1.5).map(Vec3::unit);
+        assert_eq!(straight, Some(-up));
         // 45 degrees from glass into air (eta = 1.5): past the critical angle of 41.8.
         let h = core::f64::consts::FRAC_1_SQRT_2;
         assert_eq!(refract(Vec3::new(h, -h, 0.0), up, 1.5), None);
         // Into glass: sin(t) = sin(45) / 1.5.
-        let t = refract(Vec3::new(h, -h, 0.0), up, 1.0 / 1.5).unwrap();
+        let t = refract(Vec3::new(h, -h, 0.0), up, 1.0 / 1.5)
+            .unwrap()
+            .unit();
         assert!((t.x - h / 1.5).abs() < 1e-15 && t.y < 0.0);
     }
 

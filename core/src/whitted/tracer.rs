@@ -102,7 +102,7 @@ impl<'w, R: Real> Tracer<'w, R> {
                 m.refractive_index
             };
             let bent = match refract(d, n, eta) {
-                Some(dir) => Ray::new(offset_point(point, -ng), dir),
+                Some(dir) => Ray::new(offset_point(point, -ng), dir.unit()),
                 // Total internal reflection: the light that cannot leave is reflected.
                 None => Ray::new(above, reflect(d, n)),
             };
