@@ -1,28 +1,7 @@
-//! Format (b): cardray's TOML scene, format 1 (described in `docs/scene-format.md`).
-//!
-//! ```toml
-//! format = 1                  # optional; the only format so far
-//! ambient = [0.02, 0.02, 0.02]
-//!
-//! [render]                    # defaults a command line can override
-//! size = 512                  # or width = ..., height = ...
-//! depth = 3
-//! variant = "listing"         # or "card"
-//!
-//! [camera]
-//! aov = 25                    # degrees
-//!
-//! [[sphere]]
-//! centre = [0.0, 6.0, 0.5]
-//! colour = [1.0, 1.0, 1.0]
-//! radius = 0.9
-//! kd = 0.05
-//! ks = 0.2
-//! kt = 0.85
-//! ir = 1.7
-//! ```
-//!
-//! Every table refuses keys it does not know, so a typo is an error, not a silent default.
+//! minray scenes in cardray's TOML, format 1 (`docs/scene-format.md`, "(b) TOML scene"):
+//! top-level `format` and `ambient`, `[render]` (`size` or `width`/`height`, `depth`,
+//! `variant`), `[camera] aov` and `[[sphere]]` tables. Every table refuses keys it does not
+//! know, so a typo is an error, not a silent default.
 
 use std::ops::Range;
 use std::path::Path;
@@ -32,36 +11,16 @@ use serde::Deserialize;
 use serde::de::IgnoredAny;
 use toml::Spanned;
 
-use super::{Format, Lines, SceneFile, SceneFileError, SphereLines, line_of};
+use super::{Format, Lines, SceneFile, SphereLines};
+use crate::scene_file::SceneFileError;
+use crate::scene_file::toml_common::{Model, Places, entry_at, line_of, probe, toml_error};
 
-/// The format number this version reads.
-const FORMAT: i64 = 1;
 /// `[render] size` when neither it nor `width`/`height` is given (the listing's `SIZE`).
 const DEFAULT_SIZE: u32 = 512;
 /// `[render] depth` when not given (the listing's `DEPTH`).
 const DEFAULT_DEPTH: u32 = 3;
 /// `[camera] aov` when not given (the listing's `AOV`).
 const DEFAULT_AOV: f64 = 25.0;
-
-/// Only the format number, read before anything else so that a newer file is refused for
-/// its format rather than for a key this version does not know.
-#[derive(Deserialize)]
-struct Probe {
-    format: Option<Spanned<toml::Value>>,
-    model: Option<Spanned<toml::Value>>,
-}
-
-/// Which renderer a TOML scene is for: its top-level `model` key.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Model {
-    /// No `model`, or `model = "classic"`: a minray scene (`[[sphere]]`s).
-    Classic,
-    /// `model = "phong"`: a lecture scene (read by [`super::world_toml`]).
-    Phong {
-        /// The line of the `model` key.
-        line: u32,
-    },
-}
 
 /// Only where each `[[sphere]]` is, to number the sphere an error is in.
 #[derive(Deserialize)]
@@ -73,10 +32,10 @@ struct SphereSpans {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Document {
-    /// Checked with [`Probe`].
+    /// Checked by `toml_common::probe`.
     #[serde(rename = "format")]
     _format: Option<IgnoredAny>,
-    /// Checked with [`Probe`].
+    /// Checked by `toml_common::probe`.
     #[serde(rename = "model")]
     _model: Option<IgnoredAny>,
     ambient: Option<Triple>,
@@ -144,7 +103,7 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
                 .to_owned(),
         ));
     }
-    let doc: Document = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
+    let doc: Document = toml::from_str(text).map_err(|e| toml_error(path, text, e, &PLACES))?;
 
     let number = |n: &Spanned<f64>| (*n.get_ref(), Some(line(n.span())));
     let three = |t: &Triple, place: &str, names: &str| match t.get_ref().as_slice() {
@@ -258,104 +217,19 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
     .checked()
 }
 
-/// Reads a TOML scene's `format` and `model` before anything else, so that a newer file is
-/// refused for its format, and a file is read by the reader of its model, rather than
-/// refused for a key the other reader does not know.
-pub(super) fn probe(path: &Path, text: &str) -> Result<Model, SceneFileError> {
-    let line = |span: Range<usize>| line_of(text, span.start);
-    let fail = |line, message: String| SceneFileError::new(path, Some(line), message);
-    let probe: Probe = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
-    if let Some(format) = probe.format
-        && format.get_ref().as_integer() != Some(FORMAT)
-    {
-        return Err(fail(
-            line(format.span()),
-            format!(
-                "format {} is not supported: this cardray reads format {FORMAT}",
-                format.get_ref()
-            ),
-        ));
-    }
-    match probe.model {
-        None => Ok(Model::Classic),
-        Some(model) => match model.get_ref().as_str() {
-            Some("classic") => Ok(Model::Classic),
-            Some("phong") => Ok(Model::Phong {
-                line: line(model.span()),
-            }),
-            _ => Err(fail(
-                line(model.span()),
-                format!(
-                    "model: {} is not a model: expected \"classic\" (minray) or \"phong\" (the \
-                     lecture's renderer)",
-                    model.get_ref()
-                ),
-            )),
-        },
-    }
-}
-
-/// A toml error as a [`SceneFileError`]: its line, and its message prefixed with where in
-/// the scene it is (`sphere 2, centre: ...`, `render.depth: ...`), in plainer words.
-fn toml_error(path: &Path, text: &str, error: toml::de::Error) -> SceneFileError {
-    let span = error.span();
-    let line = span.as_ref().map(|s| line_of(text, s.start));
-    let mut message = plain_words(error.message().trim_end());
-    let keys = key_path(error);
-    if let Some(keys) = keys {
-        let mut parts = keys.splitn(2, '.');
-        let first = parts.next().unwrap_or_default();
-        let rest = parts.next();
-        let place = match (first, span) {
-            ("sphere", Some(span)) => {
-                let number = sphere_number(text, span.start);
-                match (number, rest) {
-                    (Some(n), Some(rest)) => format!("sphere {n}, {rest}"),
-                    (Some(n), None) => format!("sphere {n}"),
-                    (None, _) => keys.clone(),
-                }
-            }
-            _ => keys.clone(),
-        };
-        message = format!("{place}: {message}");
-    }
-    if message.contains("unknown field `ambient`") || message.contains("unknown field `format`") {
-        message.push_str(
-            " (top-level keys such as ambient and format must come before the first [table])",
-        );
-    }
-    SceneFileError::new(path, line, message)
-}
-
-/// The dotted key path toml records for an error (`render.depth`), if any. toml prints it
-/// as `in `...`` when the error has no input attached.
-pub(super) fn key_path(mut error: toml::de::Error) -> Option<String> {
-    error.set_input(None);
-    let shown = error.to_string();
-    let last = shown.trim_end().lines().last()?;
-    let keys = last.strip_prefix("in `")?.strip_suffix('`')?;
-    (!keys.is_empty()).then(|| keys.to_owned())
-}
+/// How errors in this format are placed: in the `[[sphere]]` they are in, with a hint for
+/// top-level keys written below a table.
+const PLACES: Places = Places {
+    arrays: &["sphere"],
+    entry_number: sphere_number,
+    top_level: &["ambient", "format"],
+    hint: " (top-level keys such as ambient and format must come before the first [table])",
+};
 
 /// Which `[[sphere]]` (1-based) byte `offset` is in.
-fn sphere_number(text: &str, offset: usize) -> Option<usize> {
+fn sphere_number(text: &str, _array: &str, offset: usize) -> Option<usize> {
     let spans: SphereSpans = toml::from_str(text).ok()?;
-    let count = spans
-        .sphere
-        .iter()
-        .take_while(|s| s.span().start <= offset)
-        .count();
-    (count > 0).then_some(count)
-}
-
-/// serde's wording, with Rust type names replaced by what a scene's author writes.
-pub(super) fn plain_words(message: &str) -> String {
-    message
-        .replace(
-            "expected u32",
-            "expected a whole number from 0 to 4294967295",
-        )
-        .replace("expected f64", "expected a number")
+    entry_at(&spans.sphere, offset)
 }
 
 #[cfg(test)]

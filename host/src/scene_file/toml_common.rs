@@ -1,0 +1,197 @@
+//! What the TOML readers of both renderers share: the `format` and `model` probe read before
+//! anything else, toml's errors in a scene author's words and places, and byte offsets as
+//! lines.
+
+use std::ops::Range;
+use std::path::Path;
+
+use serde::Deserialize;
+use serde::de::IgnoredAny;
+use toml::Spanned;
+
+use super::SceneFileError;
+
+/// The format number this version reads.
+const FORMAT: i64 = 1;
+
+/// Only the format number, read before anything else so that a newer file is refused for
+/// its format rather than for a key this version does not know.
+#[derive(Deserialize)]
+struct Probe {
+    format: Option<Spanned<toml::Value>>,
+    model: Option<Spanned<toml::Value>>,
+}
+
+/// Which renderer a TOML scene is for: its top-level `model` key.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Model {
+    /// No `model`, or `model = "classic"`: a minray scene (`[[sphere]]`s).
+    Classic,
+    /// `model = "phong"`: a lecture scene (read by `whitted::parse_world_toml`).
+    Phong {
+        /// The line of the `model` key.
+        line: u32,
+    },
+}
+
+/// Reads a TOML scene's `format` and `model` before anything else, so that a newer file is
+/// refused for its format, and a file is read by the reader of its model, rather than
+/// refused for a key the other reader does not know.
+pub(super) fn probe(path: &Path, text: &str) -> Result<Model, SceneFileError> {
+    let line = |span: Range<usize>| line_of(text, span.start);
+    let fail = |line, message: String| SceneFileError::new(path, Some(line), message);
+    // Every value is read as it comes, so only a syntax error, which names no key, stops it.
+    let probe: Probe = toml::from_str(text).map_err(|e| toml_error(path, text, e, &NO_PLACES))?;
+    if let Some(format) = probe.format
+        && format.get_ref().as_integer() != Some(FORMAT)
+    {
+        return Err(fail(
+            line(format.span()),
+            format!(
+                "format {} is not supported: this cardray reads format {FORMAT}",
+                format.get_ref()
+            ),
+        ));
+    }
+    match probe.model {
+        None => Ok(Model::Classic),
+        Some(model) => match model.get_ref().as_str() {
+            Some("classic") => Ok(Model::Classic),
+            Some("phong") => Ok(Model::Phong {
+                line: line(model.span()),
+            }),
+            _ => Err(fail(
+                line(model.span()),
+                format!(
+                    "model: {} is not a model: expected \"classic\" (minray) or \"phong\" (the \
+                     lecture's renderer)",
+                    model.get_ref()
+                ),
+            )),
+        },
+    }
+}
+
+/// How a format names where in it toml found an error.
+pub(super) struct Places {
+    /// The arrays of tables whose entries an error is numbered in (`sphere 2, centre: ...`).
+    pub(super) arrays: &'static [&'static str],
+    /// Which entry (1-based) of the array named byte `offset` of `text` is in.
+    pub(super) entry_number: fn(text: &str, array: &str, offset: usize) -> Option<usize>,
+    /// The top-level keys that, refused as unknown, were written below a table...
+    pub(super) top_level: &'static [&'static str],
+    /// ... and what the message then adds.
+    pub(super) hint: &'static str,
+}
+
+/// For errors that cannot be in any table.
+const NO_PLACES: Places = Places {
+    arrays: &[],
+    entry_number: |_, _, _| None,
+    top_level: &[],
+    hint: "",
+};
+
+/// A toml error as a [`SceneFileError`]: its line, and its message in plainer words,
+/// prefixed with where in the scene it is (`sphere 2, centre: ...`, `render.depth: ...`).
+pub(super) fn toml_error(
+    path: &Path,
+    text: &str,
+    error: toml::de::Error,
+    places: &Places,
+) -> SceneFileError {
+    let span = error.span();
+    let line = span.as_ref().map(|s| line_of(text, s.start));
+    let mut message = plain_words(error.message().trim_end());
+    if let Some(keys) = key_path(error) {
+        let mut parts = keys.splitn(2, '.');
+        let first = parts.next().unwrap_or_default();
+        let rest = parts.next();
+        let place = match span {
+            Some(span) if places.arrays.contains(&first) => {
+                match ((places.entry_number)(text, first, span.start), rest) {
+                    (Some(n), Some(rest)) => format!("{first} {n}, {rest}"),
+                    (Some(n), None) => format!("{first} {n}"),
+                    (None, _) => keys.clone(),
+                }
+            }
+            _ => keys.clone(),
+        };
+        message = format!("{place}: {message}");
+    }
+    if places
+        .top_level
+        .iter()
+        .any(|k| message.contains(&format!("unknown field `{k}`")))
+    {
+        message.push_str(places.hint);
+    }
+    SceneFileError::new(path, line, message)
+}
+
+/// Which of `entries` (1-based) byte `offset` is in: the last that starts at or before it.
+pub(super) fn entry_at(entries: &[Spanned<IgnoredAny>], offset: usize) -> Option<usize> {
+    let count = entries
+        .iter()
+        .take_while(|s| s.span().start <= offset)
+        .count();
+    (count > 0).then_some(count)
+}
+
+/// The dotted key path toml records for an error (`render.depth`), if any. toml prints it
+/// as `in `...`` when the error has no input attached.
+fn key_path(mut error: toml::de::Error) -> Option<String> {
+    error.set_input(None);
+    let shown = error.to_string();
+    let last = shown.trim_end().lines().last()?;
+    let keys = last.strip_prefix("in `")?.strip_suffix('`')?;
+    (!keys.is_empty()).then(|| keys.to_owned())
+}
+
+/// serde's wording, with Rust type names replaced by what a scene's author writes.
+fn plain_words(message: &str) -> String {
+    message
+        .replace(
+            "expected u32",
+            "expected a whole number from 0 to 4294967295",
+        )
+        .replace("expected f64", "expected a number")
+}
+
+/// The 1-based line of byte `offset` of `text`.
+pub(super) fn line_of(text: &str, offset: usize) -> u32 {
+    let end = offset.min(text.len());
+    let newlines = text.as_bytes()[..end]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count();
+    u32::try_from(newlines + 1).unwrap_or(u32::MAX)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::scene_file::parse_toml;
+
+    #[test]
+    fn model_classic_is_a_minray_scene_and_other_models_are_refused() {
+        let t = parse_toml(Path::new("t.toml"), "model = \"classic\"\n").unwrap();
+        assert!(t.spheres.is_empty());
+        let e = parse_toml(Path::new("t.toml"), "\nmodel = \"pbr\"\n").unwrap_err();
+        assert_eq!(e.line, Some(2));
+        assert!(
+            e.message.starts_with("model: \"pbr\" is not a model"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn line_of_counts_newlines_before_the_offset() {
+        assert_eq!(line_of("a\nb\nc", 0), 1);
+        assert_eq!(line_of("a\nb\nc", 2), 2);
+        assert_eq!(line_of("a\nb\nc", 4), 3);
+        assert_eq!(line_of("a\nb\nc", 99), 3);
+    }
+}

@@ -1,0 +1,837 @@
+//! Reading a lecture scene's tables into a [`WorldFile`], checking every key on the way.
+
+use std::ops::Range;
+use std::path::Path;
+
+use cardray::shapes::{Extent, FillRule};
+use cardray::{Vec3, whitted};
+use toml::Spanned;
+
+use super::locate::{Item, WorldLines};
+use super::schema::{
+    CameraTable, Document, LightTable, MaterialTable, Num, NumberRows, Numbers, ObjectTable,
+    PLACES, RenderTable,
+};
+use super::{
+    DEFAULT_AOV, DEFAULT_DEPTH, DEFAULT_FOV, DEFAULT_LIGHT_SAMPLES, DEFAULT_MAX_DEPTH,
+    DEFAULT_SAMPLES, DEFAULT_SHININESS, DEFAULT_SIZE, DEFAULT_THRESHOLD, NamedMaterial, ObjectSpec,
+    ShapeSpec, WorldFile,
+};
+use crate::scene_file::SceneFileError;
+use crate::scene_file::toml_common::{Model, line_of, probe, toml_error};
+
+/// Reads a lecture scene (`model = "phong"`; see `docs/scene-format.md`). `path` is used in
+/// messages only.
+///
+/// The world and the file's settings are checked (as [`whitted::Renderer::new`] checks them, in
+/// `f64`) before it is returned; every error the file causes names its line.
+pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileError> {
+    if probe(path, text)? == Model::Classic {
+        return Err(SceneFileError::new(
+            path,
+            None,
+            "not a lecture scene: a lecture scene starts with model = \"phong\"",
+        ));
+    }
+    let doc: Document = toml::from_str(text).map_err(|e| toml_error(path, text, e, &PLACES))?;
+    let r = Reader { path, text };
+    let mut lines = WorldLines::default();
+
+    let ambient = match &doc.ambient {
+        Some(a) => {
+            lines.ambient = Some(r.line(a));
+            r.colour(a, "ambient")?
+        }
+        None => Vec3::new(0.0, 0.0, 0.0),
+    };
+    let background = match &doc.background {
+        Some(b) => {
+            lines.background = Some(r.line(b));
+            r.colour(b, "background")?
+        }
+        None => Vec3::new(0.0, 0.0, 0.0),
+    };
+    let settings = r.render(doc.render.as_ref(), &mut lines)?;
+    let camera = r.camera(doc.camera.as_ref(), &mut lines)?;
+
+    let mut materials: Vec<NamedMaterial> = Vec::with_capacity(doc.material.len());
+    for (i, table) in doc.material.iter().enumerate() {
+        let (m, item) = r.material(i, table)?;
+        if let Some(first) = materials.iter().position(|o| o.name == m.name) {
+            return Err(r.fail(
+                item.field("name"),
+                format!(
+                    "material {}, name: `{}` is already the name of material {} (line {})",
+                    i + 1,
+                    m.name,
+                    first + 1,
+                    lines.materials[first].line
+                ),
+            ));
+        }
+        materials.push(m);
+        lines.materials.push(item);
+    }
+
+    let mut lights = Vec::with_capacity(doc.light.len());
+    for (i, table) in doc.light.iter().enumerate() {
+        let (light, item) = r.light(i, table)?;
+        lights.push(light);
+        lines.lights.push(item);
+    }
+
+    let mut objects = Vec::with_capacity(doc.object.len());
+    let mut vertex_arrays = Vec::new();
+    for (i, table) in doc.object.iter().enumerate() {
+        let (object, item) = r.object(i, table, &materials, &mut vertex_arrays)?;
+        objects.push(object);
+        lines.objects.push(item);
+    }
+
+    WorldFile {
+        path: path.to_path_buf(),
+        settings,
+        camera,
+        ambient,
+        background,
+        materials,
+        lights,
+        objects,
+        vertex_arrays,
+        lines,
+    }
+    .checked()
+}
+
+/// The file being read, for lines and messages.
+pub(super) struct Reader<'t> {
+    path: &'t Path,
+    text: &'t str,
+}
+
+/// What each component of a three-number key is called.
+const XYZ: [&str; 3] = ["x", "y", "z"];
+const RGB: [&str; 3] = ["red", "green", "blue"];
+
+impl Reader<'_> {
+    pub(super) fn line<T>(&self, s: &Spanned<T>) -> u32 {
+        self.line_at(s.span())
+    }
+
+    pub(super) fn line_at(&self, span: Range<usize>) -> u32 {
+        line_of(self.text, span.start)
+    }
+
+    pub(super) fn fail(&self, line: u32, message: String) -> SceneFileError {
+        SceneFileError::new(self.path, Some(line), message)
+    }
+
+    /// A finite number.
+    pub(super) fn number(&self, n: &Num, place: &str) -> Result<f64, SceneFileError> {
+        let v = *n.get_ref();
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.fail(self.line(n), format!("{place}: {v} is not a finite number")))
+        }
+    }
+
+    /// Exactly `N` finite numbers.
+    pub(super) fn numbers<const N: usize>(
+        &self,
+        t: &Numbers,
+        place: &str,
+        names: [&str; N],
+    ) -> Result<[f64; N], SceneFileError> {
+        let given = t.get_ref();
+        if given.len() != N {
+            let n = given.len();
+            let s = if n == 1 { "" } else { "s" };
+            return Err(self.fail(
+                self.line(t),
+                format!(
+                    "{place}: {n} number{s} given; it takes {N} ({})",
+                    names.join(", ")
+                ),
+            ));
+        }
+        let mut out = [0.0; N];
+        for ((o, n), name) in out.iter_mut().zip(given).zip(names) {
+            *o = self.number(n, &format!("{place} {name}"))?;
+        }
+        Ok(out)
+    }
+
+    pub(super) fn point(&self, t: &Numbers, place: &str) -> Result<Vec3<f64>, SceneFileError> {
+        let [x, y, z] = self.numbers(t, place, XYZ)?;
+        Ok(Vec3::new(x, y, z))
+    }
+
+    pub(super) fn colour(&self, t: &Numbers, place: &str) -> Result<Vec3<f64>, SceneFileError> {
+        let [x, y, z] = self.numbers(t, place, RGB)?;
+        Ok(Vec3::new(x, y, z))
+    }
+
+    /// A list of points (`[[x, y, z], ...]`).
+    pub(super) fn points(
+        &self,
+        t: &NumberRows,
+        place: &str,
+    ) -> Result<Vec<Vec3<f64>>, SceneFileError> {
+        t.get_ref()
+            .iter()
+            .enumerate()
+            .map(|(i, p)| self.point(p, &format!("{place} {}", i + 1)))
+            .collect()
+    }
+
+    /// Refuses the first key (in file order) that `kind` does not take.
+    pub(super) fn only(
+        &self,
+        place: &str,
+        what: &str,
+        present: &[(&str, Option<u32>)],
+        allowed: &[&str],
+    ) -> Result<(), SceneFileError> {
+        let stray = present
+            .iter()
+            .filter_map(|(k, l)| l.map(|l| (l, *k)))
+            .filter(|(_, k)| !allowed.contains(k))
+            .min();
+        match stray {
+            Some((line, key)) => {
+                let takes = if allowed.is_empty() {
+                    "no other keys".to_owned()
+                } else {
+                    allowed.join(", ")
+                };
+                Err(self.fail(
+                    line,
+                    format!("{place}, {key}: {what} has no {key} (it takes {takes})"),
+                ))
+            }
+            None => Ok(()),
+        }
+    }
+
+    fn render(
+        &self,
+        render: Option<&RenderTable>,
+        lines: &mut WorldLines,
+    ) -> Result<whitted::Settings, SceneFileError> {
+        let mut settings = whitted::Settings::new(DEFAULT_SIZE, DEFAULT_SIZE);
+        settings.depth = DEFAULT_DEPTH;
+        let Some(t) = render else {
+            return Ok(settings);
+        };
+        match (&t.size, &t.width, &t.height) {
+            (None, None, None) => {}
+            (Some(size), None, None) => {
+                (settings.width, settings.height) = (*size.get_ref(), *size.get_ref());
+                lines.width = Some(self.line(size));
+                lines.height = lines.width;
+            }
+            (None, Some(w), Some(h)) => {
+                (settings.width, settings.height) = (*w.get_ref(), *h.get_ref());
+                lines.width = Some(self.line(w));
+                lines.height = Some(self.line(h));
+            }
+            (Some(_), Some(other), _) | (Some(_), None, Some(other)) => {
+                return Err(self.fail(
+                    self.line(other),
+                    "render: give either size (a square picture) or width and height, not both"
+                        .to_owned(),
+                ));
+            }
+            (None, Some(one), None) | (None, None, Some(one)) => {
+                let (given, missing) = if t.width.is_some() {
+                    ("width", "height")
+                } else {
+                    ("height", "width")
+                };
+                return Err(self.fail(
+                    self.line(one),
+                    format!(
+                        "render: {given} is given without {missing} (give both, or size for a \
+                         square picture)"
+                    ),
+                ));
+            }
+        }
+        if let Some(d) = &t.depth {
+            settings.depth = *d.get_ref();
+            lines.depth = Some(self.line(d));
+        }
+        if let Some(s) = &t.seed {
+            settings.seed = *s.get_ref();
+        }
+        lines.sampling = t.sampling.as_ref().map(|s| self.line(s));
+        lines.samples = t.samples.as_ref().map(|s| self.line(s));
+        lines.threshold = t.threshold.as_ref().map(|s| self.line(s));
+        lines.max_depth = t.max_depth.as_ref().map(|s| self.line(s));
+        let kind = t.sampling.as_ref().map(|s| s.get_ref().as_str());
+        let present = [
+            ("samples", lines.samples),
+            ("threshold", lines.threshold),
+            ("max_depth", lines.max_depth),
+        ];
+        let sampling_only = |kind: &str, allowed: &[&str]| {
+            self.only(
+                "render",
+                &format!("sampling = \"{kind}\""),
+                &present,
+                allowed,
+            )
+        };
+        settings.sampling = match kind {
+            None => {
+                if let Some((key, Some(line))) = present.iter().find(|(_, l)| l.is_some()) {
+                    return Err(self.fail(
+                        *line,
+                        format!(
+                            "render, {key}: give a sampling (\"regular\", \"jittered\" or \
+                             \"adaptive\") for {key} to apply to; without one each pixel gets \
+                             one ray through its centre"
+                        ),
+                    ));
+                }
+                whitted::Sampling::Centre
+            }
+            Some("centre" | "center") => {
+                sampling_only("centre", &[])?;
+                whitted::Sampling::Centre
+            }
+            Some(k @ ("regular" | "jittered")) => {
+                sampling_only(k, &["samples"])?;
+                let n = t.samples.as_ref().map_or(DEFAULT_SAMPLES, |s| *s.get_ref());
+                if k == "regular" {
+                    whitted::Sampling::Regular { n }
+                } else {
+                    whitted::Sampling::Jittered { n }
+                }
+            }
+            Some("adaptive") => {
+                sampling_only("adaptive", &["threshold", "max_depth"])?;
+                let threshold = match &t.threshold {
+                    Some(th) => self.number(th, "render, threshold")?,
+                    None => DEFAULT_THRESHOLD,
+                };
+                let max_depth = t
+                    .max_depth
+                    .as_ref()
+                    .map_or(DEFAULT_MAX_DEPTH, |d| *d.get_ref());
+                whitted::Sampling::Adaptive {
+                    threshold,
+                    max_depth,
+                }
+            }
+            Some(other) => {
+                let line = lines.sampling.unwrap_or(1);
+                return Err(self.fail(
+                    line,
+                    format!(
+                        "render, sampling: unknown sampling `{other}`, expected one of \
+                         \"centre\", \"regular\", \"jittered\", \"adaptive\""
+                    ),
+                ));
+            }
+        };
+        Ok(settings)
+    }
+
+    fn camera(
+        &self,
+        table: Option<&Spanned<CameraTable>>,
+        lines: &mut WorldLines,
+    ) -> Result<whitted::Camera<f64>, SceneFileError> {
+        let Some(table) = table else {
+            return Ok(whitted::Camera::Minray {
+                aov_degrees: DEFAULT_AOV,
+            });
+        };
+        let c = table.get_ref();
+        let mut item = Item {
+            line: self.line(table),
+            keys: Vec::new(),
+        };
+        let mut key = |name: &'static str, line: Option<u32>| {
+            if let Some(l) = line {
+                item.keys.push((name, l));
+            }
+            line
+        };
+        let present = [
+            ("kind", key("kind", c.kind.as_ref().map(|v| self.line(v)))),
+            ("aov", key("aov", c.aov.as_ref().map(|v| self.line(v)))),
+            ("eye", key("eye", c.eye.as_ref().map(|v| self.line(v)))),
+            (
+                "target",
+                key("target", c.target.as_ref().map(|v| self.line(v))),
+            ),
+            ("up", key("up", c.up.as_ref().map(|v| self.line(v)))),
+            ("fov", key("fov", c.fov.as_ref().map(|v| self.line(v)))),
+            (
+                "aperture",
+                key("aperture", c.aperture.as_ref().map(|v| self.line(v))),
+            ),
+            (
+                "focus_distance",
+                key(
+                    "focus_distance",
+                    c.focus_distance.as_ref().map(|v| self.line(v)),
+                ),
+            ),
+        ];
+        let kind = c.kind.as_ref().map_or("look-at", |k| k.get_ref().as_str());
+        let camera = match kind {
+            "minray" => {
+                self.only("camera", "a minray camera", &present, &["kind", "aov"])?;
+                let aov_degrees = match &c.aov {
+                    Some(a) => self.number(a, "camera, aov")?,
+                    None => DEFAULT_AOV,
+                };
+                whitted::Camera::Minray { aov_degrees }
+            }
+            "look-at" => {
+                self.only(
+                    "camera",
+                    "a look-at camera",
+                    &present,
+                    &[
+                        "kind",
+                        "eye",
+                        "target",
+                        "up",
+                        "fov",
+                        "aperture",
+                        "focus_distance",
+                    ],
+                )?;
+                let required = |v: &Option<Numbers>, name: &str| match v {
+                    Some(v) => self.point(v, &format!("camera, {name}")),
+                    None => Err(self.fail(
+                        item.line,
+                        format!("camera: a look-at camera needs {name} = [x, y, z]"),
+                    )),
+                };
+                let eye = required(&c.eye, "eye")?;
+                let target = required(&c.target, "target")?;
+                let up = match &c.up {
+                    Some(u) => self.point(u, "camera, up")?,
+                    None => Vec3::new(0.0, 0.0, 1.0),
+                };
+                let optional = |v: &Option<Num>, name: &str, default: f64| match v {
+                    Some(v) => self.number(v, &format!("camera, {name}")),
+                    None => Ok(default),
+                };
+                let vfov_degrees = optional(&c.fov, "fov", DEFAULT_FOV)?;
+                let aperture = optional(&c.aperture, "aperture", 0.0)?;
+                let focus_distance =
+                    optional(&c.focus_distance, "focus_distance", (target - eye).length())?;
+                whitted::Camera::LookAt(whitted::LookAt {
+                    eye,
+                    target,
+                    up,
+                    vfov_degrees,
+                    aperture,
+                    focus_distance,
+                })
+            }
+            other => {
+                return Err(self.fail(
+                    item.field("kind"),
+                    format!(
+                        "camera, kind: unknown camera `{other}`, expected \"look-at\" or \
+                         \"minray\""
+                    ),
+                ));
+            }
+        };
+        lines.camera = Some(item);
+        Ok(camera)
+    }
+
+    fn material(
+        &self,
+        i: usize,
+        table: &Spanned<MaterialTable>,
+    ) -> Result<(NamedMaterial, Item), SceneFileError> {
+        let m = table.get_ref();
+        let name = m.name.get_ref().clone();
+        let place = format!("material {} (`{name}`)", i + 1);
+        let mut item = Item {
+            line: self.line(table),
+            keys: vec![("name", self.line(&m.name))],
+        };
+        if name.is_empty() {
+            return Err(self.fail(
+                item.field("name"),
+                format!("material {}, name: must not be empty", i + 1),
+            ));
+        }
+        let mut weight = |v: &Option<Num>, key: &'static str, default: f64| match v {
+            Some(v) => {
+                item.keys.push((key, self.line(v)));
+                self.number(v, &format!("{place}, {key}"))
+            }
+            None => Ok(default),
+        };
+        let ambient = weight(&m.ambient, "ambient", 1.0)?;
+        let diffuse = weight(&m.diffuse, "diffuse", 1.0)?;
+        let specular = weight(&m.specular, "specular", 0.0)?;
+        let reflection = weight(&m.reflection, "reflection", 0.0)?;
+        let transmission = weight(&m.transmission, "transmission", 0.0)?;
+        let refractive_index = weight(&m.ior, "ior", 1.0)?;
+        let colour = match &m.colour {
+            Some(c) => {
+                item.keys.push(("colour", self.line(c)));
+                self.colour(c, &format!("{place}, colour"))?
+            }
+            None => Vec3::new(1.0, 1.0, 1.0),
+        };
+        let shininess = match &m.shininess {
+            Some(s) => {
+                item.keys.push(("shininess", self.line(s)));
+                *s.get_ref()
+            }
+            None => DEFAULT_SHININESS,
+        };
+        let material = whitted::Material {
+            colour,
+            ambient,
+            diffuse,
+            specular,
+            shininess,
+            reflection,
+            transmission,
+            refractive_index,
+        };
+        Ok((NamedMaterial { name, material }, item))
+    }
+
+    fn light(
+        &self,
+        i: usize,
+        table: &Spanned<LightTable>,
+    ) -> Result<(whitted::Light<f64>, Item), SceneFileError> {
+        let t = table.get_ref();
+        let kind = t.kind.get_ref().as_str();
+        let mut item = Item {
+            line: self.line(table),
+            keys: vec![("kind", self.line(&t.kind))],
+        };
+        let known = ["point", "directional", "sphere", "rectangle"];
+        if !known.contains(&kind) {
+            return Err(self.fail(
+                item.field("kind"),
+                format!(
+                    "light {}, kind: unknown light `{kind}`, expected one of \"point\", \
+                     \"directional\", \"sphere\", \"rectangle\"",
+                    i + 1
+                ),
+            ));
+        }
+        let place = format!("light {} ({kind})", i + 1);
+        let numbers = [
+            ("colour", &t.colour),
+            ("position", &t.position),
+            ("direction", &t.direction),
+            ("centre", &t.centre),
+            ("corner", &t.corner),
+            ("edge_u", &t.edge_u),
+            ("edge_v", &t.edge_v),
+        ];
+        for (key, v) in numbers {
+            if let Some(v) = v {
+                item.keys.push((key, self.line(v)));
+            }
+        }
+        for (key, v) in [("intensity", &t.intensity), ("radius", &t.radius)] {
+            if let Some(v) = v {
+                item.keys.push((key, self.line(v)));
+            }
+        }
+        if let Some(s) = &t.samples {
+            item.keys.push(("samples", self.line(s)));
+        }
+        let present: Vec<(&str, Option<u32>)> = [
+            "colour",
+            "intensity",
+            "position",
+            "direction",
+            "centre",
+            "radius",
+            "corner",
+            "edge_u",
+            "edge_v",
+            "samples",
+        ]
+        .iter()
+        .map(|k| (*k, item.key(k)))
+        .collect();
+        let allowed: &[&str] = match kind {
+            "point" => &["colour", "intensity", "position"],
+            "directional" => &["colour", "intensity", "direction"],
+            "sphere" => &["colour", "intensity", "centre", "radius", "samples"],
+            _ => &[
+                "colour",
+                "intensity",
+                "corner",
+                "edge_u",
+                "edge_v",
+                "samples",
+            ],
+        };
+        self.only(&place, &format!("a {kind} light"), &present, allowed)?;
+
+        let required = |v: &Option<Numbers>, key: &str| match v {
+            Some(v) => self.point(v, &format!("{place}, {key}")),
+            None => Err(self.fail(
+                item.line,
+                format!("{place}: a {kind} light needs {key} = [x, y, z]"),
+            )),
+        };
+        let intensity = match &t.intensity {
+            Some(v) => self.number(v, &format!("{place}, intensity"))?,
+            None => 1.0,
+        };
+        let colour = match &t.colour {
+            Some(c) => self.colour(c, &format!("{place}, colour"))?,
+            None => Vec3::new(1.0, 1.0, 1.0),
+        } * intensity;
+        let samples = t
+            .samples
+            .as_ref()
+            .map_or(DEFAULT_LIGHT_SAMPLES, |s| *s.get_ref());
+        let light = match kind {
+            "point" => whitted::Light::Point {
+                position: required(&t.position, "position")?,
+                colour,
+            },
+            "directional" => whitted::Light::Directional {
+                direction: required(&t.direction, "direction")?,
+                colour,
+            },
+            "sphere" => whitted::Light::Sphere {
+                centre: required(&t.centre, "centre")?,
+                radius: match &t.radius {
+                    Some(r) => self.number(r, &format!("{place}, radius"))?,
+                    None => {
+                        return Err(
+                            self.fail(item.line, format!("{place}: a sphere light needs radius"))
+                        );
+                    }
+                },
+                colour,
+                samples,
+            },
+            _ => whitted::Light::Rectangle {
+                corner: required(&t.corner, "corner")?,
+                edge_u: required(&t.edge_u, "edge_u")?,
+                edge_v: required(&t.edge_v, "edge_v")?,
+                colour,
+                samples,
+            },
+        };
+        Ok((light, item))
+    }
+
+    fn object(
+        &self,
+        i: usize,
+        table: &Spanned<ObjectTable>,
+        materials: &[NamedMaterial],
+        vertex_arrays: &mut Vec<Vec<Vec3<f64>>>,
+    ) -> Result<(ObjectSpec<f64>, Item), SceneFileError> {
+        let t = table.get_ref();
+        let kind = t.shape.get_ref().as_str();
+        let mut item = Item {
+            line: self.line(table),
+            keys: vec![
+                ("shape", self.line(&t.shape)),
+                ("material", self.line(&t.material)),
+            ],
+        };
+        let known = [
+            "sphere", "plane", "cylinder", "cone", "box", "triangle", "polygon",
+        ];
+        if !known.contains(&kind) {
+            return Err(self.fail(
+                item.field("shape"),
+                format!(
+                    "object {}, shape: unknown shape `{kind}`, expected one of {}",
+                    i + 1,
+                    known.map(|k| format!("\"{k}\"")).join(", ")
+                ),
+            ));
+        }
+        let place = format!("object {} ({kind})", i + 1);
+        let spans: [(&'static str, Option<Range<usize>>); 10] = [
+            ("centre", t.centre.as_ref().map(Spanned::span)),
+            ("radius", t.radius.as_ref().map(Spanned::span)),
+            ("point", t.point.as_ref().map(Spanned::span)),
+            ("normal", t.normal.as_ref().map(Spanned::span)),
+            ("capped", t.capped.as_ref().map(Spanned::span)),
+            ("min", t.min.as_ref().map(Spanned::span)),
+            ("max", t.max.as_ref().map(Spanned::span)),
+            ("vertices", t.vertices.as_ref().map(Spanned::span)),
+            ("normals", t.normals.as_ref().map(Spanned::span)),
+            ("rule", t.rule.as_ref().map(Spanned::span)),
+        ];
+        for (key, span) in &spans {
+            if let Some(span) = span {
+                item.keys.push((key, self.line_at(span.clone())));
+            }
+        }
+        if let Some(tr) = &t.transform {
+            item.keys.push(("transform", self.line(tr)));
+        }
+        let present: Vec<(&str, Option<u32>)> =
+            spans.iter().map(|(k, _)| (*k, item.key(k))).collect();
+        let allowed: &[&str] = match kind {
+            "sphere" => &["centre", "radius"],
+            "plane" => &["point", "normal"],
+            "cylinder" => &["radius", "capped"],
+            "cone" => &["capped"],
+            "box" => &["min", "max"],
+            "triangle" => &["vertices", "normals"],
+            _ => &["vertices", "rule"],
+        };
+        self.only(&place, &format!("a {kind}"), &present, allowed)?;
+
+        let material = {
+            let name = t.material.get_ref();
+            match materials.iter().position(|m| &m.name == name) {
+                Some(m) => m,
+                None => {
+                    let known = if materials.is_empty() {
+                        "the file defines no [[material]]".to_owned()
+                    } else {
+                        format!(
+                            "the file's materials are {}",
+                            materials
+                                .iter()
+                                .map(|m| format!("`{}`", m.name))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )
+                    };
+                    return Err(self.fail(
+                        item.field("material"),
+                        format!("{place}, material: no material is named `{name}`; {known}"),
+                    ));
+                }
+            }
+        };
+        let point = |v: &Option<Numbers>, key: &str, default: Option<Vec3<f64>>| match (v, default)
+        {
+            (Some(v), _) => self.point(v, &format!("{place}, {key}")),
+            (None, Some(d)) => Ok(d),
+            (None, None) => Err(self.fail(
+                item.line,
+                format!("{place}: a {kind} needs {key} = [x, y, z]"),
+            )),
+        };
+        let radius = match &t.radius {
+            Some(r) => self.number(r, &format!("{place}, radius"))?,
+            None => 1.0,
+        };
+        let extent = match &t.capped {
+            None => Extent::Infinite,
+            Some(c) => {
+                let [z_min, z_max] =
+                    self.numbers(c, &format!("{place}, capped"), ["z_min", "z_max"])?;
+                Extent::Capped { z_min, z_max }
+            }
+        };
+        let origin = Vec3::new(0.0, 0.0, 0.0);
+        let shape = match kind {
+            "sphere" => ShapeSpec::Sphere {
+                centre: point(&t.centre, "centre", Some(origin))?,
+                radius,
+            },
+            "plane" => ShapeSpec::Plane {
+                point: point(&t.point, "point", Some(origin))?,
+                normal: point(&t.normal, "normal", None)?,
+            },
+            "cylinder" => ShapeSpec::Cylinder { radius, extent },
+            "cone" => ShapeSpec::Cone { extent },
+            "box" => ShapeSpec::Box {
+                min: point(&t.min, "min", None)?,
+                max: point(&t.max, "max", None)?,
+            },
+            "triangle" => {
+                let three = |v: &NumberRows, key: &str| -> Result<[Vec3<f64>; 3], SceneFileError> {
+                    let p = self.points(v, &format!("{place}, {key}"))?;
+                    <[Vec3<f64>; 3]>::try_from(p).map_err(|p| {
+                        self.fail(
+                            self.line(v),
+                            format!(
+                                "{place}, {key}: {} points given; a triangle takes 3",
+                                p.len()
+                            ),
+                        )
+                    })
+                };
+                let vertices = match &t.vertices {
+                    Some(v) => three(v, "vertices")?,
+                    None => {
+                        return Err(self.fail(
+                            item.line,
+                            format!("{place}: a triangle needs vertices = [[x, y, z], x 3]"),
+                        ));
+                    }
+                };
+                let normals = t
+                    .normals
+                    .as_ref()
+                    .map(|n| three(n, "normals"))
+                    .transpose()?;
+                ShapeSpec::Triangle { vertices, normals }
+            }
+            _ => {
+                let vertices = match &t.vertices {
+                    Some(v) => self.points(v, &format!("{place}, vertices"))?,
+                    None => {
+                        return Err(self.fail(
+                            item.line,
+                            format!("{place}: a polygon needs vertices = [[x, y, z], ...]"),
+                        ));
+                    }
+                };
+                let rule = match t.rule.as_ref().map(|r| r.get_ref().as_str()) {
+                    None | Some("nonzero") => FillRule::NonZero,
+                    Some("evenodd") => FillRule::EvenOdd,
+                    Some("convex") => FillRule::Convex,
+                    Some(other) => {
+                        return Err(self.fail(
+                            item.field("rule"),
+                            format!(
+                                "{place}, rule: unknown rule `{other}`, expected \"nonzero\" \
+                                 (winding number), \"evenodd\" (crossings) or \"convex\" \
+                                 (half-planes)"
+                            ),
+                        ));
+                    }
+                };
+                vertex_arrays.push(vertices);
+                ShapeSpec::Polygon {
+                    vertices: vertex_arrays.len() - 1,
+                    rule,
+                }
+            }
+        };
+        let transform = match &t.transform {
+            Some(steps) => self.transform(steps, &place)?,
+            None => None,
+        };
+        Ok((
+            ObjectSpec {
+                shape,
+                transform,
+                material,
+            },
+            item,
+        ))
+    }
+}

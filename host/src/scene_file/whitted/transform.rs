@@ -1,0 +1,141 @@
+//! An object's `transform`: its steps, each checked, composed into one [`geom::Transform`].
+
+use cardray::{Vec3, geom};
+use toml::Spanned;
+
+use super::reader::Reader;
+use super::schema::StepTable;
+use crate::scene_file::SceneFileError;
+
+impl Reader<'_> {
+    /// The steps composed in order (the first applies to the shape first); `None` for an
+    /// empty list.
+    pub(super) fn transform(
+        &self,
+        steps: &Spanned<Vec<Spanned<StepTable>>>,
+        place: &str,
+    ) -> Result<Option<geom::Transform<f64>>, SceneFileError> {
+        use glam::{DAffine3, DMat3, DVec3};
+        if steps.get_ref().is_empty() {
+            return Ok(None);
+        }
+        let dvec = |v: Vec3<f64>| DVec3::new(v.x, v.y, v.z);
+        let mut total = DAffine3::IDENTITY;
+        for (i, step) in steps.get_ref().iter().enumerate() {
+            let s = step.get_ref();
+            let line = self.line(step);
+            let given: Vec<&str> = [
+                ("scale", s.scale.is_some()),
+                ("rotate", s.rotate.is_some()),
+                ("translate", s.translate.is_some()),
+                ("matrix", s.matrix.is_some()),
+            ]
+            .iter()
+            .filter(|(_, g)| *g)
+            .map(|(k, _)| *k)
+            .collect();
+            let step_place = |name: &str| format!("{place}, transform {} ({name})", i + 1);
+            let name = match given.as_slice() {
+                [one] => *one,
+                _ => {
+                    return Err(self.fail(
+                        line,
+                        format!(
+                            "{place}, transform {}: each step is one of {{ scale = .. }}, \
+                             {{ rotate = .. }}, {{ translate = .. }}, {{ matrix = .. }}; this \
+                             one has {}",
+                            i + 1,
+                            if given.is_empty() {
+                                "none".to_owned()
+                            } else {
+                                given.join(" and ")
+                            }
+                        ),
+                    ));
+                }
+            };
+            let here = step_place(name);
+            let affine = if let Some(scale) = &s.scale {
+                let line = self.line(scale);
+                let bad = || {
+                    self.fail(
+                        line,
+                        format!("{here}: takes a number (uniform) or 3 numbers (x, y, z)"),
+                    )
+                };
+                let as_number = |v: &toml::Value| match v {
+                    toml::Value::Integer(i) => Some(*i as f64),
+                    toml::Value::Float(f) => Some(*f),
+                    _ => None,
+                };
+                let factors = match scale.get_ref() {
+                    toml::Value::Array(a) if a.len() == 3 => {
+                        let f: Option<Vec<f64>> = a.iter().map(as_number).collect();
+                        let f = f.ok_or_else(bad)?;
+                        DVec3::new(f[0], f[1], f[2])
+                    }
+                    v => DVec3::splat(as_number(v).ok_or_else(bad)?),
+                };
+                if !factors.is_finite() {
+                    return Err(self.fail(line, format!("{here}: the factors must be finite")));
+                }
+                DAffine3::from_scale(factors)
+            } else if let Some(rotate) = &s.rotate {
+                let r = rotate.get_ref();
+                let axis = self.point(&r.axis, &format!("{here}, axis"))?;
+                let degrees = self.number(&r.degrees, &format!("{here}, degrees"))?;
+                let Some(axis) = dvec(axis).try_normalize() else {
+                    return Err(self.fail(
+                        self.line(&r.axis),
+                        format!("{here}, axis: must not be zero"),
+                    ));
+                };
+                DAffine3::from_axis_angle(axis, degrees.to_radians())
+            } else if let Some(translate) = &s.translate {
+                DAffine3::from_translation(dvec(self.point(translate, &here)?))
+            } else if let Some(matrix) = &s.matrix {
+                let rows = matrix.get_ref();
+                if rows.len() != 3 {
+                    return Err(self.fail(
+                        self.line(matrix),
+                        format!(
+                            "{here}: {} rows given; it takes 3 rows of 4 numbers ([m00, m01, \
+                             m02, tx], ...; the fourth row of the 4x4 matrix is 0 0 0 1)",
+                            rows.len()
+                        ),
+                    ));
+                }
+                let mut m = [[0.0; 4]; 3];
+                for (r, (row, out)) in rows.iter().zip(&mut m).enumerate() {
+                    *out = self.numbers(
+                        row,
+                        &format!("{here}, row {}", r + 1),
+                        ["m0", "m1", "m2", "translation"],
+                    )?;
+                }
+                DAffine3::from_mat3_translation(
+                    DMat3::from_cols(
+                        DVec3::new(m[0][0], m[1][0], m[2][0]),
+                        DVec3::new(m[0][1], m[1][1], m[2][1]),
+                        DVec3::new(m[0][2], m[1][2], m[2][2]),
+                    ),
+                    DVec3::new(m[0][3], m[1][3], m[2][3]),
+                )
+            } else {
+                unreachable!("one step kind was checked to be given")
+            };
+            if let Err(e) = geom::Transform::try_from_glam(affine) {
+                return Err(self.fail(line, format!("{here}: {}", e.reason())));
+            }
+            total = affine * total;
+        }
+        geom::Transform::try_from_glam(total)
+            .map(Some)
+            .map_err(|e| {
+                self.fail(
+                    self.line(steps),
+                    format!("{place}, transform: {}", e.reason()),
+                )
+            })
+    }
+}
