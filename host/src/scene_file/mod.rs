@@ -18,6 +18,8 @@ mod whitted;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use cardray::SceneError;
+
 pub use minray::{SceneFile, parse_minray_header, parse_toml};
 pub use whitted::{
     DEFAULT_AOV, DEFAULT_DEPTH, DEFAULT_FOV, DEFAULT_LIGHT_SAMPLES, DEFAULT_MAX_DEPTH,
@@ -57,6 +59,29 @@ impl fmt::Display for SceneFileError {
 }
 
 impl std::error::Error for SceneFileError {}
+
+/// The line of the picture side a size error is about, when the error's value is the file's
+/// own: `own` are the file's width and height, `lines` their lines.
+fn size_line(
+    error: &SceneError,
+    own: (u32, u32),
+    lines: (Option<u32>, Option<u32>),
+) -> Option<u32> {
+    let (width, height, bad_width) = match *error {
+        SceneError::EmptyPicture { width, height } => (width, height, width == 0),
+        SceneError::PictureTooLarge { width, height, .. } => {
+            (width, height, width > cardray::MAX_SIDE)
+        }
+        _ => return None,
+    };
+    if bad_width && width == own.0 {
+        lines.0
+    } else if !bad_width && height == own.1 {
+        lines.1
+    } else {
+        None
+    }
+}
 
 /// Reads a minray scene file, choosing the format by extension: `.h` is a minray header,
 /// `.toml` a cardray TOML scene. The scene and the file's settings are checked before it is

@@ -5,6 +5,7 @@
 use std::ops::Range;
 use std::path::Path;
 
+use cardray::Vec3;
 use serde::Deserialize;
 use serde::de::IgnoredAny;
 use toml::Spanned;
@@ -34,19 +35,154 @@ pub(super) enum Model {
     },
 }
 
+/// A number, a list of numbers and a list of such lists, each with its place in the file.
+pub(super) type Num = Spanned<f64>;
+pub(super) type Numbers = Spanned<Vec<Num>>;
+pub(super) type NumberRows = Spanned<Vec<Numbers>>;
+
+/// A picture's width and height as the file gives them.
+pub(super) type Sides<'a> = (&'a Spanned<u32>, &'a Spanned<u32>);
+
+/// The TOML file being read, for lines and messages, and the numbers both renderers' tables
+/// hold (a renderer's own tables are read by methods it adds).
+pub(super) struct Reader<'t> {
+    pub(super) path: &'t Path,
+    pub(super) text: &'t str,
+}
+
+/// What each component of a three-number key is called.
+const XYZ: [&str; 3] = ["x", "y", "z"];
+const RGB: [&str; 3] = ["red", "green", "blue"];
+
+impl Reader<'_> {
+    pub(super) fn line<T>(&self, s: &Spanned<T>) -> u32 {
+        self.line_at(s.span())
+    }
+
+    pub(super) fn line_at(&self, span: Range<usize>) -> u32 {
+        line_of(self.text, span.start)
+    }
+
+    pub(super) fn fail(&self, line: u32, message: String) -> SceneFileError {
+        SceneFileError::new(self.path, Some(line), message)
+    }
+
+    /// A finite number.
+    pub(super) fn number(&self, n: &Num, place: &str) -> Result<f64, SceneFileError> {
+        let v = *n.get_ref();
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.fail(self.line(n), format!("{place}: {v} is not a finite number")))
+        }
+    }
+
+    /// Exactly `N` numbers (or lists), as many as `names` names.
+    pub(super) fn counted<'a, T, const N: usize>(
+        &self,
+        t: &'a Spanned<Vec<T>>,
+        place: &str,
+        names: [&str; N],
+    ) -> Result<&'a [T; N], SceneFileError> {
+        let given = t.get_ref();
+        <&[T; N]>::try_from(given.as_slice()).map_err(|_| {
+            let n = given.len();
+            let s = if n == 1 { "" } else { "s" };
+            self.fail(
+                self.line(t),
+                format!(
+                    "{place}: {n} number{s} given; it takes {N} ({})",
+                    names.join(", ")
+                ),
+            )
+        })
+    }
+
+    /// Exactly `N` finite numbers.
+    pub(super) fn numbers<const N: usize>(
+        &self,
+        t: &Numbers,
+        place: &str,
+        names: [&str; N],
+    ) -> Result<[f64; N], SceneFileError> {
+        let given = self.counted(t, place, names)?;
+        let mut out = [0.0; N];
+        for ((o, n), name) in out.iter_mut().zip(given).zip(names) {
+            *o = self.number(n, &format!("{place} {name}"))?;
+        }
+        Ok(out)
+    }
+
+    pub(super) fn point(&self, t: &Numbers, place: &str) -> Result<Vec3<f64>, SceneFileError> {
+        let [x, y, z] = self.numbers(t, place, XYZ)?;
+        Ok(Vec3::new(x, y, z))
+    }
+
+    pub(super) fn colour(&self, t: &Numbers, place: &str) -> Result<Vec3<f64>, SceneFileError> {
+        let [x, y, z] = self.numbers(t, place, RGB)?;
+        Ok(Vec3::new(x, y, z))
+    }
+
+    /// A list of points (`[[x, y, z], ...]`).
+    pub(super) fn points(
+        &self,
+        t: &NumberRows,
+        place: &str,
+    ) -> Result<Vec<Vec3<f64>>, SceneFileError> {
+        t.get_ref()
+            .iter()
+            .enumerate()
+            .map(|(i, p)| self.point(p, &format!("{place} {}", i + 1)))
+            .collect()
+    }
+
+    /// `[render]`'s picture size as the spans of the width and height: `size` (a square
+    /// picture) or `width` and `height`, or `None` when the file gives none of them.
+    pub(super) fn picture_size<'a>(
+        &self,
+        size: &'a Option<Spanned<u32>>,
+        width: &'a Option<Spanned<u32>>,
+        height: &'a Option<Spanned<u32>>,
+    ) -> Result<Option<Sides<'a>>, SceneFileError> {
+        match (size, width, height) {
+            (None, None, None) => Ok(None),
+            (Some(size), None, None) => Ok(Some((size, size))),
+            (None, Some(width), Some(height)) => Ok(Some((width, height))),
+            (Some(_), Some(other), _) | (Some(_), None, Some(other)) => Err(self.fail(
+                self.line(other),
+                "render: give either size (a square picture) or width and height, not both"
+                    .to_owned(),
+            )),
+            (None, Some(one), None) | (None, None, Some(one)) => {
+                let (given, missing) = if width.is_some() {
+                    ("width", "height")
+                } else {
+                    ("height", "width")
+                };
+                Err(self.fail(
+                    self.line(one),
+                    format!(
+                        "render: {given} is given without {missing} (give both, or size for a \
+                         square picture)"
+                    ),
+                ))
+            }
+        }
+    }
+}
+
 /// Reads a TOML scene's `format` and `model` before anything else, so that a newer file is
 /// refused for its format, and a file is read by the reader of its model, rather than
 /// refused for a key the other reader does not know.
 pub(super) fn probe(path: &Path, text: &str) -> Result<Model, SceneFileError> {
-    let line = |span: Range<usize>| line_of(text, span.start);
-    let fail = |line, message: String| SceneFileError::new(path, Some(line), message);
+    let r = Reader { path, text };
     // Every value is read as it comes, so only a syntax error, which names no key, stops it.
     let probe: Probe = toml::from_str(text).map_err(|e| toml_error(path, text, e, &NO_PLACES))?;
     if let Some(format) = probe.format
         && format.get_ref().as_integer() != Some(FORMAT)
     {
-        return Err(fail(
-            line(format.span()),
+        return Err(r.fail(
+            r.line(&format),
             format!(
                 "format {} is not supported: this cardray reads format {FORMAT}",
                 format.get_ref()
@@ -58,10 +194,10 @@ pub(super) fn probe(path: &Path, text: &str) -> Result<Model, SceneFileError> {
         Some(model) => match model.get_ref().as_str() {
             Some("classic") => Ok(Model::Classic),
             Some("phong") => Ok(Model::Phong {
-                line: line(model.span()),
+                line: r.line(&model),
             }),
-            _ => Err(fail(
-                line(model.span()),
+            _ => Err(r.fail(
+                r.line(&model),
                 format!(
                     "model: {} is not a model: expected \"classic\" (minray) or \"phong\" (the \
                      lecture's renderer)",

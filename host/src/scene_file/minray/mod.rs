@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 use cardray::{SceneError, Vec3, minray};
 
-use super::SceneFileError;
+use super::{SceneFileError, size_line};
 pub use header::parse_minray_header;
 pub use toml_scene::parse_toml;
 
@@ -108,20 +108,10 @@ impl SceneFile {
     /// error is the file's own (a value from the command line has no line).
     pub fn locate(&self, error: &SceneError) -> SceneFileError {
         let (line, message) = match *error {
-            SceneError::EmptyPicture { width, height }
-            | SceneError::PictureTooLarge { width, height, .. } => {
-                let bad_width = match *error {
-                    SceneError::EmptyPicture { .. } => width == 0,
-                    _ => width > cardray::MAX_SIDE,
-                };
-                let line = if bad_width && width == self.width {
-                    self.lines.width
-                } else if !bad_width && height == self.height {
-                    self.lines.height
-                } else {
-                    None
-                };
-                (line, error.to_string())
+            SceneError::EmptyPicture { .. } | SceneError::PictureTooLarge { .. } => {
+                let own = (self.width, self.height);
+                let lines = (self.lines.width, self.lines.height);
+                (size_line(error, own, lines), error.to_string())
             }
             SceneError::AngleOfView(aov) => {
                 let same = aov.to_bits() == self.aov_degrees.to_bits();

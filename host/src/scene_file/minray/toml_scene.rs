@@ -3,7 +3,6 @@
 //! `variant`), `[camera] aov` and `[[sphere]]` tables. Every table refuses keys it does not
 //! know, so a typo is an error, not a silent default.
 
-use std::ops::Range;
 use std::path::Path;
 
 use cardray::{Vec3, minray};
@@ -13,7 +12,9 @@ use toml::Spanned;
 
 use super::{Format, Lines, SceneFile, SphereLines};
 use crate::scene_file::SceneFileError;
-use crate::scene_file::toml_common::{Model, Places, entry_at, line_of, probe, toml_error};
+use crate::scene_file::toml_common::{
+    Model, Num, Numbers, Places, Reader, entry_at, probe, toml_error,
+};
 
 /// `[render] size` when neither it nor `width`/`height` is given (the listing's `SIZE`).
 const DEFAULT_SIZE: u32 = 512;
@@ -38,15 +39,12 @@ struct Document {
     /// Checked by `toml_common::probe`.
     #[serde(rename = "model")]
     _model: Option<IgnoredAny>,
-    ambient: Option<Triple>,
+    ambient: Option<Numbers>,
     render: Option<Render>,
     camera: Option<Camera>,
     #[serde(default)]
     sphere: Vec<Spanned<SphereTable>>,
 }
-
-/// Three numbers (checked after reading), each with its place in the file.
-type Triple = Spanned<Vec<Spanned<f64>>>;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -68,22 +66,22 @@ enum VariantName {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Camera {
-    aov: Option<Spanned<f64>>,
+    aov: Option<Num>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SphereTable {
     #[serde(alias = "center")]
-    centre: Triple,
+    centre: Numbers,
     #[serde(alias = "color")]
-    colour: Triple,
-    radius: Spanned<f64>,
-    kd: Option<Spanned<f64>>,
-    ks: Option<Spanned<f64>>,
-    kt: Option<Spanned<f64>>,
-    kl: Option<Spanned<f64>>,
-    ir: Option<Spanned<f64>>,
+    colour: Numbers,
+    radius: Num,
+    kd: Option<Num>,
+    ks: Option<Num>,
+    kt: Option<Num>,
+    kl: Option<Num>,
+    ir: Option<Num>,
 }
 
 /// Reads a cardray TOML scene (format 1; see `docs/scene-format.md`). `path` is used in
@@ -92,11 +90,9 @@ struct SphereTable {
 /// The scene and the file's depth, size and angle of view are checked before it is
 /// returned; every error the file causes names its line.
 pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> {
-    let line = |span: Range<usize>| line_of(text, span.start);
-    let fail = |line, message: String| SceneFileError::new(path, Some(line), message);
-
+    let r = Reader { path, text };
     if let Model::Phong { line } = probe(path, text)? {
-        return Err(fail(
+        return Err(r.fail(
             line,
             "model: this is a lecture (model = \"phong\") scene; only minray scenes (no model, \
              or model = \"classic\") are read here"
@@ -105,66 +101,34 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
     }
     let doc: Document = toml::from_str(text).map_err(|e| toml_error(path, text, e, &PLACES))?;
 
-    let number = |n: &Spanned<f64>| (*n.get_ref(), Some(line(n.span())));
-    let three = |t: &Triple, place: &str, names: &str| match t.get_ref().as_slice() {
-        [x, y, z] => Ok([number(x), number(y), number(z)]),
-        other => {
-            let n = other.len();
-            let s = if n == 1 { "" } else { "s" };
-            Err(fail(
-                line(t.span()),
-                format!("{place}: {n} number{s} given; it takes 3 ({names})"),
-            ))
-        }
+    let number = |n: &Num| (*n.get_ref(), Some(r.line(n)));
+    let three = |t: &Numbers, place: &str, names| {
+        r.counted(t, place, names)
+            .map(|[x, y, z]| [number(x), number(y), number(z)])
     };
     let mut lines = Lines::default();
 
     let ambient = match &doc.ambient {
         Some(a) => {
-            let [r, g, b] = three(a, "ambient", "red, green, blue")?;
-            lines.ambient = [r.1, g.1, b.1];
-            Vec3::new(r.0, g.0, b.0)
+            let [red, green, blue] = three(a, "ambient", ["red", "green", "blue"])?;
+            lines.ambient = [red.1, green.1, blue.1];
+            Vec3::new(red.0, green.0, blue.0)
         }
         None => Vec3::new(0.0, 0.0, 0.0),
     };
 
     let render = doc.render.as_ref();
-    let key = |f: fn(&Render) -> Option<&Spanned<u32>>| render.and_then(f);
-    let size = key(|r| r.size.as_ref());
-    let width = key(|r| r.width.as_ref());
-    let height = key(|r| r.height.as_ref());
-    let (width, height) = match (size, width, height) {
-        (None, None, None) => (None, None),
-        (Some(size), None, None) => (Some(size), Some(size)),
-        (None, Some(width), Some(height)) => (Some(width), Some(height)),
-        (Some(_), Some(other), _) | (Some(_), None, Some(other)) => {
-            return Err(fail(
-                line(other.span()),
-                "render: give either size (a square picture) or width and height, not both"
-                    .to_owned(),
-            ));
-        }
-        (None, Some(one), None) | (None, None, Some(one)) => {
-            let (given, missing) = if width.is_some() {
-                ("width", "height")
-            } else {
-                ("height", "width")
-            };
-            return Err(fail(
-                line(one.span()),
-                format!(
-                    "render: {given} is given without {missing} (give both, or size for a \
-                     square picture)"
-                ),
-            ));
-        }
+    let picture = match render {
+        Some(t) => r.picture_size(&t.size, &t.width, &t.height)?,
+        None => None,
     };
-    lines.width = width.map(|w| line(w.span()));
-    lines.height = height.map(|h| line(h.span()));
+    let (width, height) = (picture.map(|p| p.0), picture.map(|p| p.1));
+    lines.width = width.map(|w| r.line(w));
+    lines.height = height.map(|h| r.line(h));
     let depth = render.and_then(|r| r.depth.as_ref());
-    lines.depth = depth.map(|d| line(d.span()));
+    lines.depth = depth.map(|d| r.line(d));
     let aov = doc.camera.as_ref().and_then(|c| c.aov.as_ref());
-    lines.aov = aov.map(|a| line(a.span()));
+    lines.aov = aov.map(|a| r.line(a));
     let variant = render.and_then(|r| r.variant).map(|v| match v {
         VariantName::Card => minray::Variant::Card,
         VariantName::Listing => minray::Variant::Listing,
@@ -173,13 +137,16 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
     let mut spheres = Vec::with_capacity(doc.sphere.len());
     for (i, table) in doc.sphere.iter().enumerate() {
         let s = table.get_ref();
-        let optional =
-            |v: &Option<Spanned<f64>>, default| v.as_ref().map_or((default, None), number);
-        let centre = three(&s.centre, &format!("sphere {}, centre", i + 1), "x, y, z")?;
+        let optional = |v: &Option<Num>, default| v.as_ref().map_or((default, None), number);
+        let centre = three(
+            &s.centre,
+            &format!("sphere {}, centre", i + 1),
+            ["x", "y", "z"],
+        )?;
         let colour = three(
             &s.colour,
             &format!("sphere {}, colour", i + 1),
-            "red, green, blue",
+            ["red", "green", "blue"],
         )?;
         let numbers: [(f64, Option<u32>); 12] = [
             centre[0],
@@ -197,7 +164,7 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
         ];
         spheres.push(minray::Sphere::from_minray(numbers.map(|n| n.0)));
         lines.spheres.push(SphereLines {
-            start: Some(line(table.span())),
+            start: Some(r.line(table)),
             fields: numbers.map(|n| n.1),
         });
     }

@@ -3,7 +3,7 @@
 use cardray::{SceneError, whitted};
 
 use super::{WorldFile, light_kind};
-use crate::scene_file::SceneFileError;
+use crate::scene_file::{SceneFileError, size_line};
 
 impl WorldFile {
     /// Turns a core [`SceneError`] (from [`whitted::World::validate`] or [`whitted::Renderer::new`] on
@@ -16,20 +16,12 @@ impl WorldFile {
         let l = &self.lines;
         let s = &self.settings;
         let (line, message) = match *error {
-            SceneError::EmptyPicture { width, height }
-            | SceneError::PictureTooLarge { width, height, .. } => {
-                let bad_width = match *error {
-                    SceneError::EmptyPicture { .. } => width == 0,
-                    _ => width > cardray::MAX_SIDE,
-                };
-                let line = if bad_width && width == s.width {
-                    l.width
-                } else if !bad_width && height == s.height {
-                    l.height
-                } else {
-                    None
-                };
-                (line, error.to_string())
+            SceneError::EmptyPicture { .. } | SceneError::PictureTooLarge { .. } => {
+                let own = (s.width, s.height);
+                (
+                    size_line(error, own, (l.width, l.height)),
+                    error.to_string(),
+                )
             }
             SceneError::DepthTooLarge { depth, .. } => {
                 (l.depth.filter(|_| depth == s.depth), error.to_string())

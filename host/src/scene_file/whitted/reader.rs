@@ -9,8 +9,7 @@ use toml::Spanned;
 
 use super::locate::{Item, WorldLines};
 use super::schema::{
-    CameraTable, Document, LightTable, MaterialTable, Num, NumberRows, Numbers, ObjectTable,
-    PLACES, RenderTable,
+    CameraTable, Document, LightTable, MaterialTable, ObjectTable, PLACES, RenderTable,
 };
 use super::{
     DEFAULT_AOV, DEFAULT_DEPTH, DEFAULT_FOV, DEFAULT_LIGHT_SAMPLES, DEFAULT_MAX_DEPTH,
@@ -18,7 +17,7 @@ use super::{
     ShapeSpec, WorldFile,
 };
 use crate::scene_file::SceneFileError;
-use crate::scene_file::toml_common::{Model, line_of, probe, toml_error};
+use crate::scene_file::toml_common::{Model, Num, NumberRows, Numbers, Reader, probe, toml_error};
 
 /// Reads a lecture scene (`model = "phong"`; see `docs/scene-format.md`). `path` is used in
 /// messages only.
@@ -103,86 +102,28 @@ pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileE
     .checked()
 }
 
-/// The file being read, for lines and messages.
-pub(super) struct Reader<'t> {
-    path: &'t Path,
-    text: &'t str,
-}
-
-/// What each component of a three-number key is called.
-const XYZ: [&str; 3] = ["x", "y", "z"];
-const RGB: [&str; 3] = ["red", "green", "blue"];
-
 impl Reader<'_> {
-    pub(super) fn line<T>(&self, s: &Spanned<T>) -> u32 {
-        self.line_at(s.span())
+    /// The number `place` names, or `default` when the file does not give it.
+    fn number_or(&self, v: &Option<Num>, place: &str, default: f64) -> Result<f64, SceneFileError> {
+        v.as_ref().map_or(Ok(default), |v| self.number(v, place))
     }
 
-    pub(super) fn line_at(&self, span: Range<usize>) -> u32 {
-        line_of(self.text, span.start)
-    }
-
-    pub(super) fn fail(&self, line: u32, message: String) -> SceneFileError {
-        SceneFileError::new(self.path, Some(line), message)
-    }
-
-    /// A finite number.
-    pub(super) fn number(&self, n: &Num, place: &str) -> Result<f64, SceneFileError> {
-        let v = *n.get_ref();
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(self.fail(self.line(n), format!("{place}: {v} is not a finite number")))
-        }
-    }
-
-    /// Exactly `N` finite numbers.
-    pub(super) fn numbers<const N: usize>(
+    /// The point `key` of table `place` (which starts on `table_line`), which `what` needs.
+    fn needed_point(
         &self,
-        t: &Numbers,
+        v: &Option<Numbers>,
         place: &str,
-        names: [&str; N],
-    ) -> Result<[f64; N], SceneFileError> {
-        let given = t.get_ref();
-        if given.len() != N {
-            let n = given.len();
-            let s = if n == 1 { "" } else { "s" };
-            return Err(self.fail(
-                self.line(t),
-                format!(
-                    "{place}: {n} number{s} given; it takes {N} ({})",
-                    names.join(", ")
-                ),
-            ));
+        key: &str,
+        what: &str,
+        table_line: u32,
+    ) -> Result<Vec3<f64>, SceneFileError> {
+        match v {
+            Some(v) => self.point(v, &format!("{place}, {key}")),
+            None => Err(self.fail(
+                table_line,
+                format!("{place}: {what} needs {key} = [x, y, z]"),
+            )),
         }
-        let mut out = [0.0; N];
-        for ((o, n), name) in out.iter_mut().zip(given).zip(names) {
-            *o = self.number(n, &format!("{place} {name}"))?;
-        }
-        Ok(out)
-    }
-
-    pub(super) fn point(&self, t: &Numbers, place: &str) -> Result<Vec3<f64>, SceneFileError> {
-        let [x, y, z] = self.numbers(t, place, XYZ)?;
-        Ok(Vec3::new(x, y, z))
-    }
-
-    pub(super) fn colour(&self, t: &Numbers, place: &str) -> Result<Vec3<f64>, SceneFileError> {
-        let [x, y, z] = self.numbers(t, place, RGB)?;
-        Ok(Vec3::new(x, y, z))
-    }
-
-    /// A list of points (`[[x, y, z], ...]`).
-    pub(super) fn points(
-        &self,
-        t: &NumberRows,
-        place: &str,
-    ) -> Result<Vec<Vec3<f64>>, SceneFileError> {
-        t.get_ref()
-            .iter()
-            .enumerate()
-            .map(|(i, p)| self.point(p, &format!("{place} {}", i + 1)))
-            .collect()
     }
 
     /// Refuses the first key (in file order) that `kind` does not take.
@@ -224,39 +165,10 @@ impl Reader<'_> {
         let Some(t) = render else {
             return Ok(settings);
         };
-        match (&t.size, &t.width, &t.height) {
-            (None, None, None) => {}
-            (Some(size), None, None) => {
-                (settings.width, settings.height) = (*size.get_ref(), *size.get_ref());
-                lines.width = Some(self.line(size));
-                lines.height = lines.width;
-            }
-            (None, Some(w), Some(h)) => {
-                (settings.width, settings.height) = (*w.get_ref(), *h.get_ref());
-                lines.width = Some(self.line(w));
-                lines.height = Some(self.line(h));
-            }
-            (Some(_), Some(other), _) | (Some(_), None, Some(other)) => {
-                return Err(self.fail(
-                    self.line(other),
-                    "render: give either size (a square picture) or width and height, not both"
-                        .to_owned(),
-                ));
-            }
-            (None, Some(one), None) | (None, None, Some(one)) => {
-                let (given, missing) = if t.width.is_some() {
-                    ("width", "height")
-                } else {
-                    ("height", "width")
-                };
-                return Err(self.fail(
-                    self.line(one),
-                    format!(
-                        "render: {given} is given without {missing} (give both, or size for a \
-                         square picture)"
-                    ),
-                ));
-            }
+        if let Some((w, h)) = self.picture_size(&t.size, &t.width, &t.height)? {
+            (settings.width, settings.height) = (*w.get_ref(), *h.get_ref());
+            lines.width = Some(self.line(w));
+            lines.height = Some(self.line(h));
         }
         if let Some(d) = &t.depth {
             settings.depth = *d.get_ref();
@@ -312,10 +224,8 @@ impl Reader<'_> {
             }
             Some("adaptive") => {
                 sampling_only("adaptive", &["threshold", "max_depth"])?;
-                let threshold = match &t.threshold {
-                    Some(th) => self.number(th, "render, threshold")?,
-                    None => DEFAULT_THRESHOLD,
-                };
+                let threshold =
+                    self.number_or(&t.threshold, "render, threshold", DEFAULT_THRESHOLD)?;
                 let max_depth = t
                     .max_depth
                     .as_ref()
@@ -386,10 +296,7 @@ impl Reader<'_> {
         let camera = match kind {
             "minray" => {
                 self.only("camera", "a minray camera", &present, &["kind", "aov"])?;
-                let aov_degrees = match &c.aov {
-                    Some(a) => self.number(a, "camera, aov")?,
-                    None => DEFAULT_AOV,
-                };
+                let aov_degrees = self.number_or(&c.aov, "camera, aov", DEFAULT_AOV)?;
                 whitted::Camera::Minray { aov_degrees }
             }
             "look-at" => {
@@ -407,12 +314,8 @@ impl Reader<'_> {
                         "focus_distance",
                     ],
                 )?;
-                let required = |v: &Option<Numbers>, name: &str| match v {
-                    Some(v) => self.point(v, &format!("camera, {name}")),
-                    None => Err(self.fail(
-                        item.line,
-                        format!("camera: a look-at camera needs {name} = [x, y, z]"),
-                    )),
+                let required = |v: &Option<Numbers>, key: &str| {
+                    self.needed_point(v, "camera", key, "a look-at camera", item.line)
                 };
                 let eye = required(&c.eye, "eye")?;
                 let target = required(&c.target, "target")?;
@@ -420,9 +323,8 @@ impl Reader<'_> {
                     Some(u) => self.point(u, "camera, up")?,
                     None => Vec3::new(0.0, 0.0, 1.0),
                 };
-                let optional = |v: &Option<Num>, name: &str, default: f64| match v {
-                    Some(v) => self.number(v, &format!("camera, {name}")),
-                    None => Ok(default),
+                let optional = |v: &Option<Num>, key: &str, default: f64| {
+                    self.number_or(v, &format!("camera, {key}"), default)
                 };
                 let vfov_degrees = optional(&c.fov, "fov", DEFAULT_FOV)?;
                 let aperture = optional(&c.aperture, "aperture", 0.0)?;
@@ -582,19 +484,12 @@ impl Reader<'_> {
                 "samples",
             ],
         };
-        self.only(&place, &format!("a {kind} light"), &present, allowed)?;
+        let what = format!("a {kind} light");
+        self.only(&place, &what, &present, allowed)?;
 
-        let required = |v: &Option<Numbers>, key: &str| match v {
-            Some(v) => self.point(v, &format!("{place}, {key}")),
-            None => Err(self.fail(
-                item.line,
-                format!("{place}: a {kind} light needs {key} = [x, y, z]"),
-            )),
-        };
-        let intensity = match &t.intensity {
-            Some(v) => self.number(v, &format!("{place}, intensity"))?,
-            None => 1.0,
-        };
+        let required =
+            |v: &Option<Numbers>, key: &str| self.needed_point(v, &place, key, &what, item.line);
+        let intensity = self.number_or(&t.intensity, &format!("{place}, intensity"), 1.0)?;
         let colour = match &t.colour {
             Some(c) => self.colour(c, &format!("{place}, colour"))?,
             None => Vec3::new(1.0, 1.0, 1.0),
@@ -697,7 +592,8 @@ impl Reader<'_> {
             "triangle" => &["vertices", "normals"],
             _ => &["vertices", "rule"],
         };
-        self.only(&place, &format!("a {kind}"), &present, allowed)?;
+        let what = format!("a {kind}");
+        self.only(&place, &what, &present, allowed)?;
 
         let material = {
             let name = t.material.get_ref();
@@ -725,17 +621,10 @@ impl Reader<'_> {
         };
         let point = |v: &Option<Numbers>, key: &str, default: Option<Vec3<f64>>| match (v, default)
         {
-            (Some(v), _) => self.point(v, &format!("{place}, {key}")),
             (None, Some(d)) => Ok(d),
-            (None, None) => Err(self.fail(
-                item.line,
-                format!("{place}: a {kind} needs {key} = [x, y, z]"),
-            )),
+            (v, _) => self.needed_point(v, &place, key, &what, item.line),
         };
-        let radius = match &t.radius {
-            Some(r) => self.number(r, &format!("{place}, radius"))?,
-            None => 1.0,
-        };
+        let radius = self.number_or(&t.radius, &format!("{place}, radius"), 1.0)?;
         let extent = match &t.capped {
             None => Extent::Infinite,
             Some(c) => {

@@ -4,11 +4,8 @@ use serde::Deserialize;
 use serde::de::IgnoredAny;
 use toml::Spanned;
 
-use crate::scene_file::toml_common::{Places, entry_at};
+use crate::scene_file::toml_common::{Num, NumberRows, Numbers, Places, entry_at};
 
-pub(super) type Num = Spanned<f64>;
-pub(super) type Numbers = Spanned<Vec<Num>>;
-pub(super) type NumberRows = Spanned<Vec<Numbers>>;
 pub(super) type Text = Spanned<String>;
 
 #[derive(Deserialize)]

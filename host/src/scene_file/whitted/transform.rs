@@ -3,9 +3,9 @@
 use cardray::{Vec3, geom};
 use toml::Spanned;
 
-use super::reader::Reader;
 use super::schema::StepTable;
 use crate::scene_file::SceneFileError;
+use crate::scene_file::toml_common::Reader;
 
 impl Reader<'_> {
     /// The steps composed in order (the first applies to the shape first); `None` for an
