@@ -22,6 +22,7 @@ use cardray::shapes::{
 };
 use cardray::{Real, Vec3, geom, whitted};
 
+use crate::shape_kinds::SHAPE_KINDS;
 use locate::WorldLines;
 pub use reader::parse_world_toml;
 
@@ -143,17 +144,18 @@ pub enum ShapeSpec<R> {
 }
 
 impl<R: Real> ShapeSpec<R> {
-    /// The shape's name as scene files spell it.
+    /// The shape's name as scene files spell it: its row of [`SHAPE_KINDS`].
     pub const fn kind(&self) -> &'static str {
-        match self {
-            Self::Sphere { .. } => "sphere",
-            Self::Plane { .. } => "plane",
-            Self::Cylinder { .. } => "cylinder",
-            Self::Cone { .. } => "cone",
-            Self::Box { .. } => "box",
-            Self::Triangle { .. } => "triangle",
-            Self::Polygon { .. } => "polygon",
-        }
+        let row = match self {
+            Self::Sphere { .. } => 0,
+            Self::Plane { .. } => 1,
+            Self::Cylinder { .. } => 2,
+            Self::Cone { .. } => 3,
+            Self::Box { .. } => 4,
+            Self::Triangle { .. } => 5,
+            Self::Polygon { .. } => 6,
+        };
+        SHAPE_KINDS[row].name
     }
 
     /// The core's shape, polygons borrowing their vertices from `vertex_arrays`.

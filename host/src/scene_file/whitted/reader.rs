@@ -18,6 +18,7 @@ use super::{
 };
 use crate::scene_file::SceneFileError;
 use crate::scene_file::toml_common::{Model, Num, NumberRows, Numbers, Reader, probe, toml_error};
+use crate::shape_kinds::{SHAPE_KINDS, shape_kind};
 
 /// Reads a lecture scene (`model = "phong"`; see `docs/scene-format.md`). `path` is used in
 /// messages only.
@@ -547,19 +548,16 @@ impl Reader<'_> {
                 ("material", self.line(&t.material)),
             ],
         };
-        let known = [
-            "sphere", "plane", "cylinder", "cone", "box", "triangle", "polygon",
-        ];
-        if !known.contains(&kind) {
+        let Some(known) = shape_kind(kind) else {
             return Err(self.fail(
                 item.field("shape"),
                 format!(
                     "object {}, shape: unknown shape `{kind}`, expected one of {}",
                     i + 1,
-                    known.map(|k| format!("\"{k}\"")).join(", ")
+                    SHAPE_KINDS.map(|k| format!("\"{}\"", k.name)).join(", ")
                 ),
             ));
-        }
+        };
         let place = format!("object {} ({kind})", i + 1);
         let spans: [(&'static str, Option<Range<usize>>); 10] = [
             ("centre", t.centre.as_ref().map(Spanned::span)),
@@ -583,17 +581,8 @@ impl Reader<'_> {
         }
         let present: Vec<(&str, Option<u32>)> =
             spans.iter().map(|(k, _)| (*k, item.key(k))).collect();
-        let allowed: &[&str] = match kind {
-            "sphere" => &["centre", "radius"],
-            "plane" => &["point", "normal"],
-            "cylinder" => &["radius", "capped"],
-            "cone" => &["capped"],
-            "box" => &["min", "max"],
-            "triangle" => &["vertices", "normals"],
-            _ => &["vertices", "rule"],
-        };
         let what = format!("a {kind}");
-        self.only(&place, &what, &present, allowed)?;
+        self.only(&place, &what, &present, known.keys)?;
 
         let material = {
             let name = t.material.get_ref();
@@ -678,7 +667,7 @@ impl Reader<'_> {
                     .transpose()?;
                 ShapeSpec::Triangle { vertices, normals }
             }
-            _ => {
+            "polygon" => {
                 let vertices = match &t.vertices {
                     Some(v) => self.points(v, &format!("{place}, vertices"))?,
                     None => {
@@ -709,6 +698,7 @@ impl Reader<'_> {
                     rule,
                 }
             }
+            other => unreachable!("`{other}` is in SHAPE_KINDS but has no reader"),
         };
         let transform = match &t.transform {
             Some(steps) => self.transform(steps, &place)?,

@@ -7,6 +7,7 @@ use cardray::{SceneError, Vec3, whitted};
 
 use super::{NamedMaterial, ShapeSpec, WorldFile, parse_world_toml};
 use crate::scene_file::SceneFileError;
+use crate::shape_kinds::SHAPE_KINDS;
 
 fn parse(text: &str) -> Result<WorldFile, SceneFileError> {
     parse_world_toml(Path::new("w.toml"), text)
@@ -191,6 +192,7 @@ material = "glass"
             "sphere", "plane", "cylinder", "cone", "box", "triangle", "polygon"
         ]
     );
+    assert_eq!(kinds, SHAPE_KINDS.map(|k| k.name));
     assert_eq!(
         w.objects[0].shape,
         ShapeSpec::Sphere {
@@ -585,4 +587,41 @@ fn a_classic_file_is_not_a_world() {
     let e = parse("ambient = [0, 0, 0]\n").unwrap_err();
     assert_eq!(e.line, None);
     assert!(e.message.contains("model = \"phong\""), "{e}");
+}
+
+#[test]
+fn shape_spec_kinds_are_the_tables_and_the_cores() {
+    let p = Vec3::new(0.0, 0.0, 0.0);
+    let arrays = [vec![p, p, p]];
+    let specs = [
+        ShapeSpec::Sphere {
+            centre: p,
+            radius: 1.0,
+        },
+        ShapeSpec::Plane {
+            point: p,
+            normal: p,
+        },
+        ShapeSpec::Cylinder {
+            radius: 1.0,
+            extent: Extent::Infinite,
+        },
+        ShapeSpec::Cone {
+            extent: Extent::Infinite,
+        },
+        ShapeSpec::Box { min: p, max: p },
+        ShapeSpec::Triangle {
+            vertices: [p; 3],
+            normals: None,
+        },
+        ShapeSpec::Polygon {
+            vertices: 0,
+            rule: FillRule::NonZero,
+        },
+    ];
+    assert_eq!(specs.len(), SHAPE_KINDS.len());
+    for (spec, row) in specs.iter().zip(&SHAPE_KINDS) {
+        assert_eq!(spec.kind(), row.name);
+        assert_eq!(spec.shape(&arrays).kind(), row.name);
+    }
 }
