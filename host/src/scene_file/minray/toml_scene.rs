@@ -125,11 +125,11 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
     let (width, height) = (picture.map(|p| p.0), picture.map(|p| p.1));
     lines.width = width.map(|w| r.line(w));
     lines.height = height.map(|h| r.line(h));
-    let depth = render.and_then(|r| r.depth.as_ref());
+    let depth = render.and_then(|t| t.depth.as_ref());
     lines.depth = depth.map(|d| r.line(d));
     let aov = doc.camera.as_ref().and_then(|c| c.aov.as_ref());
     lines.aov = aov.map(|a| r.line(a));
-    let variant = render.and_then(|r| r.variant).map(|v| match v {
+    let variant = render.and_then(|t| t.variant).map(|v| match v {
         VariantName::Card => minray::Variant::Card,
         VariantName::Listing => minray::Variant::Listing,
     });

@@ -1,4 +1,5 @@
-//! Reading a lecture scene's tables into a [`WorldFile`], checking every key on the way.
+//! Reading a lecture scene's tables into a [`WorldFile`], checking every key on the way: the
+//! lecture's own methods of the shared TOML [`Reader`].
 
 use std::ops::Range;
 use std::path::Path;
