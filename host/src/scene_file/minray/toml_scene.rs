@@ -1,30 +1,8 @@
-//! Format (b): cardray's TOML scene, format 1 (described in `docs/scene-format.md`).
-//!
-//! ```toml
-//! format = 1                  # optional; the only format so far
-//! ambient = [0.02, 0.02, 0.02]
-//!
-//! [render]                    # defaults a command line can override
-//! size = 512                  # or width = ..., height = ...
-//! depth = 3
-//! variant = "listing"         # or "card"
-//!
-//! [camera]
-//! aov = 25                    # degrees
-//!
-//! [[sphere]]
-//! centre = [0.0, 6.0, 0.5]
-//! colour = [1.0, 1.0, 1.0]
-//! radius = 0.9
-//! kd = 0.05
-//! ks = 0.2
-//! kt = 0.85
-//! ir = 1.7
-//! ```
-//!
-//! Every table refuses keys it does not know, so a typo is an error, not a silent default.
+//! minray scenes in cardray's TOML, format 1 (`docs/scene-format.md`, "(b) TOML scene"):
+//! top-level `format` and `ambient`, `[render]` (`size` or `width`/`height`, `depth`,
+//! `variant`), `[camera] aov` and `[[sphere]]` tables. Every table refuses keys it does not
+//! know, so a typo is an error, not a silent default.
 
-use std::ops::Range;
 use std::path::Path;
 
 use cardray::{Vec3, minray};
@@ -32,36 +10,18 @@ use serde::Deserialize;
 use serde::de::IgnoredAny;
 use toml::Spanned;
 
-use super::{Format, Lines, SceneFile, SceneFileError, SphereLines, line_of};
+use super::{Format, Lines, SceneFile, SphereLines};
+use crate::scene_file::SceneFileError;
+use crate::scene_file::toml_common::{
+    Model, Num, Numbers, Places, Reader, entry_at, probe, toml_error,
+};
 
-/// The format number this version reads.
-const FORMAT: i64 = 1;
 /// `[render] size` when neither it nor `width`/`height` is given (the listing's `SIZE`).
 const DEFAULT_SIZE: u32 = 512;
 /// `[render] depth` when not given (the listing's `DEPTH`).
 const DEFAULT_DEPTH: u32 = 3;
 /// `[camera] aov` when not given (the listing's `AOV`).
 const DEFAULT_AOV: f64 = 25.0;
-
-/// Only the format number, read before anything else so that a newer file is refused for
-/// its format rather than for a key this version does not know.
-#[derive(Deserialize)]
-struct Probe {
-    format: Option<Spanned<toml::Value>>,
-    model: Option<Spanned<toml::Value>>,
-}
-
-/// Which renderer a TOML scene is for: its top-level `model` key.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Model {
-    /// No `model`, or `model = "classic"`: a minray scene (`[[sphere]]`s).
-    Classic,
-    /// `model = "phong"`: a lecture scene (read by [`super::world_toml`]).
-    Phong {
-        /// The line of the `model` key.
-        line: u32,
-    },
-}
 
 /// Only where each `[[sphere]]` is, to number the sphere an error is in.
 #[derive(Deserialize)]
@@ -73,21 +33,18 @@ struct SphereSpans {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Document {
-    /// Checked with [`Probe`].
+    /// Checked by `toml_common::probe`.
     #[serde(rename = "format")]
     _format: Option<IgnoredAny>,
-    /// Checked with [`Probe`].
+    /// Checked by `toml_common::probe`.
     #[serde(rename = "model")]
     _model: Option<IgnoredAny>,
-    ambient: Option<Triple>,
+    ambient: Option<Numbers>,
     render: Option<Render>,
     camera: Option<Camera>,
     #[serde(default)]
     sphere: Vec<Spanned<SphereTable>>,
 }
-
-/// Three numbers (checked after reading), each with its place in the file.
-type Triple = Spanned<Vec<Spanned<f64>>>;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -109,22 +66,22 @@ enum VariantName {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Camera {
-    aov: Option<Spanned<f64>>,
+    aov: Option<Num>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SphereTable {
     #[serde(alias = "center")]
-    centre: Triple,
+    centre: Numbers,
     #[serde(alias = "color")]
-    colour: Triple,
-    radius: Spanned<f64>,
-    kd: Option<Spanned<f64>>,
-    ks: Option<Spanned<f64>>,
-    kt: Option<Spanned<f64>>,
-    kl: Option<Spanned<f64>>,
-    ir: Option<Spanned<f64>>,
+    colour: Numbers,
+    radius: Num,
+    kd: Option<Num>,
+    ks: Option<Num>,
+    kt: Option<Num>,
+    kl: Option<Num>,
+    ir: Option<Num>,
 }
 
 /// Reads a cardray TOML scene (format 1; see `docs/scene-format.md`). `path` is used in
@@ -133,80 +90,46 @@ struct SphereTable {
 /// The scene and the file's depth, size and angle of view are checked before it is
 /// returned; every error the file causes names its line.
 pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> {
-    let line = |span: Range<usize>| line_of(text, span.start);
-    let fail = |line, message: String| SceneFileError::new(path, Some(line), message);
-
+    let r = Reader { path, text };
     if let Model::Phong { line } = probe(path, text)? {
-        return Err(fail(
+        return Err(r.fail(
             line,
             "model: this is a lecture (model = \"phong\") scene; only minray scenes (no model, \
              or model = \"classic\") are read here"
                 .to_owned(),
         ));
     }
-    let doc: Document = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
+    let doc: Document = toml::from_str(text).map_err(|e| toml_error(path, text, e, &PLACES))?;
 
-    let number = |n: &Spanned<f64>| (*n.get_ref(), Some(line(n.span())));
-    let three = |t: &Triple, place: &str, names: &str| match t.get_ref().as_slice() {
-        [x, y, z] => Ok([number(x), number(y), number(z)]),
-        other => {
-            let n = other.len();
-            let s = if n == 1 { "" } else { "s" };
-            Err(fail(
-                line(t.span()),
-                format!("{place}: {n} number{s} given; it takes 3 ({names})"),
-            ))
-        }
+    let number = |n: &Num| (*n.get_ref(), Some(r.line(n)));
+    let three = |t: &Numbers, place: &str, names| {
+        r.counted(t, place, names)
+            .map(|[x, y, z]| [number(x), number(y), number(z)])
     };
     let mut lines = Lines::default();
 
     let ambient = match &doc.ambient {
         Some(a) => {
-            let [r, g, b] = three(a, "ambient", "red, green, blue")?;
-            lines.ambient = [r.1, g.1, b.1];
-            Vec3::new(r.0, g.0, b.0)
+            let [red, green, blue] = three(a, "ambient", ["red", "green", "blue"])?;
+            lines.ambient = [red.1, green.1, blue.1];
+            Vec3::new(red.0, green.0, blue.0)
         }
         None => Vec3::new(0.0, 0.0, 0.0),
     };
 
     let render = doc.render.as_ref();
-    let key = |f: fn(&Render) -> Option<&Spanned<u32>>| render.and_then(f);
-    let size = key(|r| r.size.as_ref());
-    let width = key(|r| r.width.as_ref());
-    let height = key(|r| r.height.as_ref());
-    let (width, height) = match (size, width, height) {
-        (None, None, None) => (None, None),
-        (Some(size), None, None) => (Some(size), Some(size)),
-        (None, Some(width), Some(height)) => (Some(width), Some(height)),
-        (Some(_), Some(other), _) | (Some(_), None, Some(other)) => {
-            return Err(fail(
-                line(other.span()),
-                "render: give either size (a square picture) or width and height, not both"
-                    .to_owned(),
-            ));
-        }
-        (None, Some(one), None) | (None, None, Some(one)) => {
-            let (given, missing) = if width.is_some() {
-                ("width", "height")
-            } else {
-                ("height", "width")
-            };
-            return Err(fail(
-                line(one.span()),
-                format!(
-                    "render: {given} is given without {missing} (give both, or size for a \
-                     square picture)"
-                ),
-            ));
-        }
+    let picture = match render {
+        Some(t) => r.picture_size(&t.size, &t.width, &t.height)?,
+        None => None,
     };
-    lines.width = width.map(|w| line(w.span()));
-    lines.height = height.map(|h| line(h.span()));
-    let depth = render.and_then(|r| r.depth.as_ref());
-    lines.depth = depth.map(|d| line(d.span()));
+    let (width, height) = (picture.map(|p| p.0), picture.map(|p| p.1));
+    lines.width = width.map(|w| r.line(w));
+    lines.height = height.map(|h| r.line(h));
+    let depth = render.and_then(|t| t.depth.as_ref());
+    lines.depth = depth.map(|d| r.line(d));
     let aov = doc.camera.as_ref().and_then(|c| c.aov.as_ref());
-    lines.aov = aov.map(|a| line(a.span()));
-    let variant = render.and_then(|r| r.variant).map(|v| match v {
+    lines.aov = aov.map(|a| r.line(a));
+    let variant = render.and_then(|t| t.variant).map(|v| match v {
         VariantName::Card => minray::Variant::Card,
         VariantName::Listing => minray::Variant::Listing,
     });
@@ -214,13 +137,16 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
     let mut spheres = Vec::with_capacity(doc.sphere.len());
     for (i, table) in doc.sphere.iter().enumerate() {
         let s = table.get_ref();
-        let optional =
-            |v: &Option<Spanned<f64>>, default| v.as_ref().map_or((default, None), number);
-        let centre = three(&s.centre, &format!("sphere {}, centre", i + 1), "x, y, z")?;
+        let optional = |v: &Option<Num>, default| v.as_ref().map_or((default, None), number);
+        let centre = three(
+            &s.centre,
+            &format!("sphere {}, centre", i + 1),
+            ["x", "y", "z"],
+        )?;
         let colour = three(
             &s.colour,
             &format!("sphere {}, colour", i + 1),
-            "red, green, blue",
+            ["red", "green", "blue"],
         )?;
         let numbers: [(f64, Option<u32>); 12] = [
             centre[0],
@@ -238,7 +164,7 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
         ];
         spheres.push(minray::Sphere::from_minray(numbers.map(|n| n.0)));
         lines.spheres.push(SphereLines {
-            start: Some(line(table.span())),
+            start: Some(r.line(table)),
             fields: numbers.map(|n| n.1),
         });
     }
@@ -258,104 +184,19 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
     .checked()
 }
 
-/// Reads a TOML scene's `format` and `model` before anything else, so that a newer file is
-/// refused for its format, and a file is read by the reader of its model, rather than
-/// refused for a key the other reader does not know.
-pub(super) fn probe(path: &Path, text: &str) -> Result<Model, SceneFileError> {
-    let line = |span: Range<usize>| line_of(text, span.start);
-    let fail = |line, message: String| SceneFileError::new(path, Some(line), message);
-    let probe: Probe = toml::from_str(text).map_err(|e| toml_error(path, text, e))?;
-    if let Some(format) = probe.format
-        && format.get_ref().as_integer() != Some(FORMAT)
-    {
-        return Err(fail(
-            line(format.span()),
-            format!(
-                "format {} is not supported: this cardray reads format {FORMAT}",
-                format.get_ref()
-            ),
-        ));
-    }
-    match probe.model {
-        None => Ok(Model::Classic),
-        Some(model) => match model.get_ref().as_str() {
-            Some("classic") => Ok(Model::Classic),
-            Some("phong") => Ok(Model::Phong {
-                line: line(model.span()),
-            }),
-            _ => Err(fail(
-                line(model.span()),
-                format!(
-                    "model: {} is not a model: expected \"classic\" (minray) or \"phong\" (the \
-                     lecture's renderer)",
-                    model.get_ref()
-                ),
-            )),
-        },
-    }
-}
-
-/// A toml error as a [`SceneFileError`]: its line, and its message prefixed with where in
-/// the scene it is (`sphere 2, centre: ...`, `render.depth: ...`), in plainer words.
-fn toml_error(path: &Path, text: &str, error: toml::de::Error) -> SceneFileError {
-    let span = error.span();
-    let line = span.as_ref().map(|s| line_of(text, s.start));
-    let mut message = plain_words(error.message().trim_end());
-    let keys = key_path(error);
-    if let Some(keys) = keys {
-        let mut parts = keys.splitn(2, '.');
-        let first = parts.next().unwrap_or_default();
-        let rest = parts.next();
-        let place = match (first, span) {
-            ("sphere", Some(span)) => {
-                let number = sphere_number(text, span.start);
-                match (number, rest) {
-                    (Some(n), Some(rest)) => format!("sphere {n}, {rest}"),
-                    (Some(n), None) => format!("sphere {n}"),
-                    (None, _) => keys.clone(),
-                }
-            }
-            _ => keys.clone(),
-        };
-        message = format!("{place}: {message}");
-    }
-    if message.contains("unknown field `ambient`") || message.contains("unknown field `format`") {
-        message.push_str(
-            " (top-level keys such as ambient and format must come before the first [table])",
-        );
-    }
-    SceneFileError::new(path, line, message)
-}
-
-/// The dotted key path toml records for an error (`render.depth`), if any. toml prints it
-/// as `in `...`` when the error has no input attached.
-pub(super) fn key_path(mut error: toml::de::Error) -> Option<String> {
-    error.set_input(None);
-    let shown = error.to_string();
-    let last = shown.trim_end().lines().last()?;
-    let keys = last.strip_prefix("in `")?.strip_suffix('`')?;
-    (!keys.is_empty()).then(|| keys.to_owned())
-}
+/// How errors in this format are placed: in the `[[sphere]]` they are in, with a hint for
+/// top-level keys written below a table.
+const PLACES: Places = Places {
+    arrays: &["sphere"],
+    entry_number: sphere_number,
+    top_level: &["ambient", "format"],
+    hint: " (top-level keys such as ambient and format must come before the first [table])",
+};
 
 /// Which `[[sphere]]` (1-based) byte `offset` is in.
-fn sphere_number(text: &str, offset: usize) -> Option<usize> {
+fn sphere_number(text: &str, _array: &str, offset: usize) -> Option<usize> {
     let spans: SphereSpans = toml::from_str(text).ok()?;
-    let count = spans
-        .sphere
-        .iter()
-        .take_while(|s| s.span().start <= offset)
-        .count();
-    (count > 0).then_some(count)
-}
-
-/// serde's wording, with Rust type names replaced by what a scene's author writes.
-pub(super) fn plain_words(message: &str) -> String {
-    message
-        .replace(
-            "expected u32",
-            "expected a whole number from 0 to 4294967295",
-        )
-        .replace("expected f64", "expected a number")
+    entry_at(&spans.sphere, offset)
 }
 
 #[cfg(test)]
