@@ -1,30 +1,29 @@
 //! `cardray analyze`: what a scene needs, and what firmware for it can leave out.
 //!
-//! - **The least number format** that meets an error bound, found by rendering: the scene
-//!   at a modest size (`--size`, 64 pixels across by default) with its own sampling and
-//!   depth, in Q16.16, Q32.32, `f32` and `f64` (cheapest first on an FPU-less part), each
-//!   with exact and fast maths, compared with `f64` and exact maths. The default bound is
-//!   the README's: at most 0.1 % of pixels (`--max-error 0.001`) with a channel more than
-//!   2 levels off (`--levels 2`).
-//! - **Capacities**: spheres or objects (by kind), lights, materials, polygon vertices,
-//!   depth, rays per pixel, the row buffer.
-//! - **The worst-case stack** at the scene's depth, from the per-level figure measured on
-//!   the Cortex-M4F in `docs/footprint.md` when that file gives one, else "not measured".
-//! - **Features**: which primitive kinds, lights, materials, camera and sampling the scene
-//!   uses, and the core's cargo features that compile in only those primitives
-//!   (`--no-default-features --features shape-...`).
+//! - **The least number format** that meets an error bound (by default at most 0.1 % of
+//!   pixels more than 2 levels off), found by test renders in every format and maths
+//!   compared with `f64`, exact, and the cheapest on a Cortex-M0 and a Cortex-M4F.
+//! - **Capacities**: objects by kind, lights, materials, polygon vertices, depth, rays per
+//!   pixel, the row buffer; **the worst-case stack** at the scene's depth, from the
+//!   per-level figures of `docs/footprint.md`.
+//! - **Features**: which primitives, lights, materials, camera and sampling the scene uses,
+//!   and the core's cargo features that compile in only those primitives.
 
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use cardray::output::Difference;
 use cardray::shapes::FillRule;
 use cardray::{Rgb8, minray, whitted};
 use clap::Args;
 
-use crate::chart::{ChartScene, Config, Format, ImageError, Maths, compare};
+use crate::chart::{ChartScene, Config, ImageError, measure};
+use crate::formats::{Format, Maths};
 use crate::parallel::{self, Threads};
+use crate::qemu;
 use crate::scene_file::{self, AnyScene, SceneFile, ShapeSpec, WorldFile};
+use crate::shape_kinds::SHAPE_KINDS;
 
 /// `cardray analyze SCENE [--max-error E]`.
 #[derive(Debug, Args)]
@@ -52,16 +51,6 @@ pub struct AnalyzeArgs {
     pub features_only: bool,
 }
 
-/// The cargo features of `cardray-core` that gate primitives (sphere and plane are always
-/// in), with the scene files' names of the shapes they bring.
-pub const SHAPE_FEATURES: [(&str, &str); 5] = [
-    ("cylinder", "shape-cylinder"),
-    ("cone", "shape-cone"),
-    ("box", "shape-box"),
-    ("triangle", "shape-triangle"),
-    ("polygon", "shape-polygon"),
-];
-
 /// What a scene uses and how much of it, independent of rendering.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Requirements {
@@ -82,10 +71,10 @@ pub struct Requirements {
 impl Requirements {
     /// The core's shape features this scene needs.
     pub fn cargo_features(&self) -> Vec<&'static str> {
-        SHAPE_FEATURES
+        SHAPE_KINDS
             .iter()
-            .filter(|(shape, _)| self.shapes.contains(shape))
-            .map(|&(_, feature)| feature)
+            .filter(|k| self.shapes.contains(k.name))
+            .filter_map(|k| k.feature)
             .collect()
     }
 
@@ -181,22 +170,15 @@ pub fn world_requirements(file: &WorldFile) -> Requirements {
         ..Requirements::default()
     };
     r.capacity("objects", file.objects.len());
-    for kind in [
-        "sphere", "plane", "cylinder", "cone", "box", "triangle", "polygon",
-    ] {
+    for kind in &SHAPE_KINDS {
         let n = file
             .objects
             .iter()
-            .filter(|o| o.shape.kind() == kind)
+            .filter(|o| o.shape.kind() == kind.name)
             .count();
         if n > 0 {
-            let plural = if kind == "box" { "boxes" } else { "" };
-            if plural.is_empty() {
-                r.capacity(format!("  {kind}s"), n);
-            } else {
-                r.capacity(format!("  {plural}"), n);
-            }
-            r.shapes.insert(kind);
+            r.capacity(format!("  {}", kind.plural), n);
+            r.shapes.insert(kind.name);
         }
     }
     let polygon_vertices: Vec<usize> = file
@@ -423,14 +405,17 @@ pub fn check_formats(scene: ChartScene<'_>, size: u32, levels: u8) -> Vec<Format
     let reference = render(Format::F64, Maths::Exact);
     let mut checks = Vec::new();
     for format in Format::ALL {
-        for maths in [Maths::Exact, Maths::Fast] {
+        for maths in Maths::ALL {
             let result = match (&reference, render(format, maths)) {
                 (Err(why), _) => Err(format!("the f64 reference was refused: {why}")),
                 (_, Err(why)) => Err(why),
-                (Ok(want), Ok(got)) => Ok((
-                    ImageError::share_off_by_more_than(&got, want, levels),
-                    compare(&got, want),
-                )),
+                (Ok(want), Ok(got)) => {
+                    let d = Difference::of(&got, want).expect("pictures of the same size");
+                    Ok((
+                        measure::share_off_by_more_than(&d, levels),
+                        ImageError::from_difference(&d),
+                    ))
+                }
             };
             checks.push(FormatCheck {
                 format,
@@ -442,69 +427,18 @@ pub fn check_formats(scene: ChartScene<'_>, size: u32, levels: u8) -> Vec<Format
     checks
 }
 
-/// A configuration's picture, rendered on every core (the pictures do not depend on it).
+/// A configuration's picture, rendered on every core (the pictures do not depend on it;
+/// `chart::render_config` times one thread, here only the pixels matter).
 fn render_all_cores(
     scene: ChartScene<'_>,
     config: &Config,
     size: (u32, u32),
 ) -> Result<Vec<Rgb8>, String> {
-    // `render_config` times one thread; for a test render only the pixels matter, so the
-    // same job goes through the parallel renderer instead.
-    struct Parallel<'a> {
-        scene: ChartScene<'a>,
-        config: Config,
-        size: (u32, u32),
-    }
-    impl crate::chart::InReal for Parallel<'_> {
-        type Output = Result<Vec<Rgb8>, String>;
-        fn call<R: cardray::Real + Sync>(self) -> Self::Output {
-            use cardray::{Vec3, minray, whitted};
-            let (width, height) = self.size;
-            match self.scene {
-                ChartScene::Minray(file, variant) => {
-                    let spheres: Vec<minray::Sphere<R>> =
-                        file.spheres.iter().map(minray::Sphere::from_f64).collect();
-                    let scene = minray::Scene::new(
-                        &spheres,
-                        Vec3::from_f64(file.ambient),
-                        file.aov_degrees,
-                    );
-                    let settings = minray::Settings {
-                        width,
-                        height,
-                        depth: self.config.depth,
-                        variant,
-                        hit_strategy: cardray::minray::HitStrategy::default_for::<R>(),
-                    };
-                    let r = minray::Renderer::new(&scene, &settings).map_err(|e| e.to_string())?;
-                    Ok(parallel::render_pixels(&r, Threads::AllCores).0)
-                }
-                ChartScene::World(file) => {
-                    let settings = whitted::Settings {
-                        width,
-                        height,
-                        depth: self.config.depth,
-                        sampling: self.config.sampling,
-                        seed: file.settings.seed,
-                    };
-                    file.data::<R>().with_world(|world| {
-                        let r = whitted::Renderer::new(world, &settings)
-                            .map_err(|e| file.locate(&e).message)?;
-                        Ok(parallel::render_pixels(&r, Threads::AllCores).0)
-                    })
-                }
-            }
-        }
-    }
-    crate::chart::with_real(
-        config.format,
-        config.maths,
-        Parallel {
-            scene,
-            config: *config,
-            size,
-        },
-    )
+    let job = scene.job(config, size);
+    job.with_renderer(config.format, config.maths, |renderer, _| {
+        parallel::render_pixels(renderer, Threads::AllCores).0
+    })
+    .map_err(|e| job.reason(&e))
 }
 
 /// The stack figures of `docs/footprint.md` for one target: bytes per recursion level, the
@@ -522,7 +456,7 @@ pub struct StackFigures {
 }
 
 /// The targets `cardray analyze` reports the stack for: the Cortex-M4F, then the M0.
-pub const STACK_TARGETS: [&str; 2] = ["thumbv7em-none-eabihf", "thumbv6m-none-eabi"];
+pub const STACK_TARGETS: [&str; 2] = [qemu::CORTEX_M4F, qemu::CORTEX_M0];
 
 /// Reads the stack figures for `target` from `docs/footprint.md`'s text: the table whose
 /// header has `target`, `depth 1`, `2`, ... and `per level` columns (the firmware's
@@ -734,10 +668,10 @@ pub fn report(
     for f in &req.features {
         let _ = writeln!(s, "  {f}");
     }
-    let unused: Vec<&str> = SHAPE_FEATURES
+    let unused: Vec<&str> = SHAPE_KINDS
         .iter()
-        .filter(|(shape, _)| !req.shapes.contains(shape))
-        .map(|&(shape, _)| shape)
+        .filter(|k| k.feature.is_some() && !req.shapes.contains(k.name))
+        .map(|k| k.name)
         .collect();
     if req.renderer == "minray" {
         let _ = writeln!(

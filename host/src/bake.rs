@@ -1,67 +1,19 @@
 //! `cardray bake`: a scene file as Rust source, for firmware.
 //!
 //! A microcontroller has no file system to read `minray.h` from, so the scene goes into
-//! flash as `static` data. [`bake_scene`] turns a loaded scene of either renderer into a
-//! Rust file of constants and statics that `include!` puts into any crate depending on
-//! `cardray-core`. A minray scene (`.h`, or TOML without `model = "phong"`) becomes:
-//!
-//! ```text
-//! pub type BakedReal = f32;
-//! pub const WIDTH: u32 = 128;
-//! pub const HEIGHT: u32 = 128;
-//! pub const DEPTH: u32 = 3;
-//! pub const VARIANT: cardray::minray::Variant = cardray::minray::Variant::Listing;
-//! pub const SETTINGS: cardray::minray::Settings = ...;
-//! pub const FOCAL_LENGTH: BakedReal = 288.68533;
-//! pub static SPHERES: [cardray::minray::Sphere<BakedReal>; 5] = [
-//!     cardray::minray::Sphere::from_minray([0.0, 6.0, 0.5, 1.0, 1.0, 1.0, 0.9, 0.05, 0.2, 0.85, 0.0, 1.7]),
-//!     ...
-//! ];
-//! pub static SCENE: cardray::minray::Scene<'static, BakedReal> = cardray::minray::Scene::new(&SPHERES, ...);
-//! pub type BakedRenderer = cardray::minray::Renderer<'static, BakedReal>;
-//! pub fn renderer() -> Result<BakedRenderer, cardray::SceneError> { ... }
-//! pub const REPORT: [(&str, &str); 4] = [("renderer", "minray"), ("depth", "3"), ...];
-//! ```
-//!
-//! A lecture scene (`model = "phong"`) becomes `MATERIALS`, `LIGHTS`, one `VERTICES_i` array
-//! per polygon, `OBJECTS` (transforms as [`cardray::geom::Transform::from_parts`]), `WORLD` and
-//! the [`cardray::whitted::Settings`] `SETTINGS` (see [`world`]), with the same `BakedReal`,
-//! `WIDTH`, `HEIGHT`, `DEPTH`, `BakedRenderer` (a [`cardray::whitted::Renderer`]), `renderer()`
-//! and `REPORT`. Firmware that calls `renderer()` and renders its rows with
-//! [`cardray::render_rows`] works for either kind without knowing which it got.
-//!
-//! **The numbers are the host's.** Every number is first converted to the chosen format
-//! exactly as the host renderer converts it ([`Real::from_f64`], transforms inverted in
-//! `f64` and then rounded, as `cardray render` does) and then written so that it reads back
-//! as exactly that value: floats with `{:?}`, the shortest decimal that round-trips;
-//! fixed point as its raw integer, `cardray::Q16_16::from_bits(-32768)`; fast maths
-//! wrapped as `cardray::Fast(...)`. So the firmware computes on the very numbers
-//! `cardray render --real ... --math ...` computes on, and the two pictures are the same
-//! bytes.
-//!
-//! ```
-//! use std::path::Path;
-//! use cardray_host::bake::{BakeOptions, BakeReal, bake};
-//! use cardray_host::scene_file::parse_minray_header;
-//!
-//! let text = "#define DEPTH 2\n#define SIZE 64\n#define AOV 25\n#define NSPHERE 1\nAMBIENT = {.1, .1, .1};\n\
-//!             SPHERE = { 0., 6., .5, 1., 1., 1., .9, .05, .2, .85, 0., 1.7 };\n";
-//! let file = parse_minray_header(Path::new("one.h"), text)?;
-//! let options = BakeOptions { real: BakeReal::F32, ..BakeOptions::from_file(&file) };
-//! let source = bake(&file, &options)?;
-//! assert!(source.contains("pub const WIDTH: u32 = 64;"));
-//! assert!(source.contains("from_minray([0.0, 6.0, 0.5, 1.0, 1.0, 1.0, 0.9, 0.05, 0.2, 0.85, 0.0, 1.7])"));
-//! // In Q16.16 the same sphere is raw integers: 6.0 is 6 * 65536.
-//! let q16 = bake(&file, &BakeOptions { real: BakeReal::Q16_16, ..options })?;
-//! assert!(q16.contains("cardray::Q16_16::from_bits(393216)"));
-//! # Ok::<(), cardray_host::scene_file::SceneFileError>(())
-//! ```
+//! flash as `static` data: [`bake_scene`] writes a loaded scene of either renderer as
+//! constants and statics (`BakedReal`, `WIDTH`, `HEIGHT`, `DEPTH`, `SETTINGS`, the scene's
+//! arrays, `BakedRenderer`, `renderer()` and `REPORT`) that `include!` puts into any crate
+//! depending on `cardray-core`; lecture scenes are [`world`]'s. Every number is converted
+//! exactly as `cardray render` converts it and written so that it reads back as that very
+//! value ([`crate::formats::HostReal::literal`]), so the firmware's picture is the host's.
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use cardray::{Fast, Q16_16, Q32_32, Real, Vec3, minray, num};
+use cardray::{Vec3, minray};
 
+use crate::formats::{Format, HostReal, InFormat, Maths, with_format};
 use crate::scene_file::{AnyScene, SceneFile, SceneFileError};
 
 #[path = "bake_world.rs"]
@@ -69,88 +21,17 @@ pub mod world;
 
 pub use world::{SamplingChoice, WorldBakeOptions, bake_world};
 
-/// The number format a scene is baked for (`--real`, `CARDRAY_REAL`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum BakeReal {
-    /// `f32`: the format of microcontrollers with a single-precision FPU (and the smaller
-    /// flash image on those without one).
-    #[default]
-    F32,
-    /// `f64`: the original program's format, byte-identical to the C.
-    F64,
-    /// [`cardray::Q16_16`]: 32-bit fixed point, for parts without an FPU (Cortex-M0).
-    Q16_16,
-    /// [`cardray::Q32_32`]: 64-bit fixed point, the wider range and finer steps.
-    Q32_32,
-}
-
-impl BakeReal {
-    /// Every format, in the order the command line lists them.
-    pub const ALL: [Self; 4] = [Self::F32, Self::F64, Self::Q16_16, Self::Q32_32];
-
-    /// The command line's name (`--real f32|f64|q16.16|q32.32`).
-    pub const fn name(self) -> &'static str {
-        match self {
-            Self::F32 => "f32",
-            Self::F64 => "f64",
-            Self::Q16_16 => "q16.16",
-            Self::Q32_32 => "q32.32",
-        }
-    }
-}
-
-impl std::str::FromStr for BakeReal {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        Self::ALL
-            .into_iter()
-            .find(|r| r.name().eq_ignore_ascii_case(s))
-            .ok_or_else(|| {
-                format!("unknown number format `{s}`: known are f32, f64, q16.16 and q32.32")
-            })
-    }
-}
-
-/// Exact maths (libm, correctly rounded) or fast maths ([`cardray::Fast`], micromath's
-/// approximations with three Newton steps) (`--math`, `CARDRAY_MATH`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum BakeMath {
-    /// The format's own correctly rounded square root and trigonometry.
-    #[default]
-    Exact,
-    /// `cardray::Fast<T>`: the firmware needs the core's `fast-math` feature.
-    Fast,
-}
-
-impl BakeMath {
-    /// `exact` or `fast`.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Self::Exact => "exact",
-            Self::Fast => "fast",
-        }
-    }
-}
-
-impl std::str::FromStr for BakeMath {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "exact" => Ok(Self::Exact),
-            "fast" => Ok(Self::Fast),
-            _ => Err(format!("unknown maths `{s}`: known are exact and fast")),
-        }
-    }
-}
+/// The names the firmware's build script knows the number format and maths by.
+pub use crate::formats::{Format as BakeReal, Maths as BakeMath};
 
 /// What to bake a minray scene as: the number format, the maths and the render settings
 /// the firmware will use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BakeOptions {
     /// The number format of the statics.
-    pub real: BakeReal,
+    pub real: Format,
     /// Exact or fast maths.
-    pub math: BakeMath,
+    pub math: Maths,
     /// Picture width in pixels.
     pub width: u32,
     /// Picture height in pixels.
@@ -166,8 +47,8 @@ impl BakeOptions {
     /// chooses), in `f32` with exact maths.
     pub fn from_file(file: &SceneFile) -> Self {
         Self {
-            real: BakeReal::F32,
-            math: BakeMath::Exact,
+            real: Format::F32,
+            math: Maths::Exact,
             width: file.width,
             height: file.height,
             depth: file.depth,
@@ -179,7 +60,7 @@ impl BakeOptions {
     /// exact maths.
     pub fn with_overrides(
         file: &SceneFile,
-        real: BakeReal,
+        real: Format,
         size: Option<u32>,
         depth: Option<u32>,
         variant: Option<minray::Variant>,
@@ -187,7 +68,7 @@ impl BakeOptions {
         let defaults = Self::from_file(file);
         Self {
             real,
-            math: BakeMath::Exact,
+            math: Maths::Exact,
             width: size.unwrap_or(defaults.width),
             height: size.unwrap_or(defaults.height),
             depth: depth.unwrap_or(defaults.depth),
@@ -201,9 +82,9 @@ impl BakeOptions {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BakeChoices {
     /// The number format.
-    pub real: BakeReal,
+    pub real: Format,
     /// Exact or fast maths.
-    pub math: BakeMath,
+    pub math: Maths,
     /// A square picture of N x N pixels (with `height`, N pixels wide).
     pub size: Option<u32>,
     /// The picture's height, overriding the one `size` or the scene gives.
@@ -276,8 +157,27 @@ pub fn bake_scene(scene: &AnyScene, choices: &BakeChoices) -> Result<String, Str
 /// [`cardray::minray::Renderer::new`] checks them, so a baked file always renders (a number that is
 /// finite in `f64` but overflows `f32`, or a scene beyond Q16.16's range, is refused here
 /// with its line).
+///
+/// ```
+/// use std::path::Path;
+/// use cardray_host::bake::{BakeOptions, bake};
+/// use cardray_host::formats::Format;
+/// use cardray_host::scene_file::parse_minray_header;
+///
+/// let text = "#define DEPTH 2\n#define SIZE 64\n#define AOV 25\n#define NSPHERE 1\nAMBIENT = {.1, .1, .1};\n\
+///             SPHERE = { 0., 6., .5, 1., 1., 1., .9, .05, .2, .85, 0., 1.7 };\n";
+/// let file = parse_minray_header(Path::new("one.h"), text)?;
+/// let options = BakeOptions { real: Format::F32, ..BakeOptions::from_file(&file) };
+/// let source = bake(&file, &options)?;
+/// assert!(source.contains("pub const WIDTH: u32 = 64;"));
+/// assert!(source.contains("from_minray([0.0, 6.0, 0.5, 1.0, 1.0, 1.0, 0.9, 0.05, 0.2, 0.85, 0.0, 1.7])"));
+/// // In Q16.16 the same sphere is raw integers: 6.0 is 6 * 65536.
+/// let q16 = bake(&file, &BakeOptions { real: Format::Q16_16, ..options })?;
+/// assert!(q16.contains("cardray::Q16_16::from_bits(393216)"));
+/// # Ok::<(), cardray_host::scene_file::SceneFileError>(())
+/// ```
 pub fn bake(file: &SceneFile, options: &BakeOptions) -> Result<String, SceneFileError> {
-    with_bake_real(options.real, options.math, MinrayJob { file, options })
+    with_format(options.real, options.math, MinrayJob { file, options })
 }
 
 /// Reads the scene at `scene`, bakes it with `choices`, and writes the source to `output`.
@@ -285,85 +185,12 @@ pub fn bake(file: &SceneFile, options: &BakeOptions) -> Result<String, SceneFile
 pub fn bake_file(scene: &Path, output: &Path, choices: &BakeChoices) -> Result<(), String> {
     let file = crate::scene_file::load_any(scene).map_err(|e| e.to_string())?;
     let source = bake_scene(&file, choices)?;
-    std::fs::write(output, source).map_err(|e| format!("{}: {e}", output.display()))
-}
-
-/// A number format the bake can write literals of.
-pub trait BakeLiteral: Real + Sync {
-    /// The Rust type, as the generated file names it (`f32`, `cardray::Q16_16`,
-    /// `cardray::Fast<f32>`).
-    fn rust_type() -> String;
-    /// A constant expression that is exactly this value in [`BakeLiteral::rust_type`].
-    fn literal(self) -> String;
-}
-
-impl BakeLiteral for f32 {
-    fn rust_type() -> String {
-        "f32".to_owned()
-    }
-    fn literal(self) -> String {
-        float_literal(self, self.is_nan(), self.is_infinite(), "f32")
-    }
-}
-
-impl BakeLiteral for f64 {
-    fn rust_type() -> String {
-        "f64".to_owned()
-    }
-    fn literal(self) -> String {
-        float_literal(self, self.is_nan(), self.is_infinite(), "f64")
-    }
-}
-
-/// `{:?}` prints the shortest decimal that round-trips, always with a `.` or an exponent
-/// (`1.0`, `0.05`, `1e30`), so it is a float literal, never an integer one; the
-/// non-finite values (which validated scenes do not hold) get their constants' names.
-fn float_literal<F: std::fmt::Debug + PartialOrd + Default>(
-    value: F,
-    nan: bool,
-    infinite: bool,
-    ty: &str,
-) -> String {
-    if nan {
-        format!("{ty}::NAN")
-    } else if infinite && value > F::default() {
-        format!("{ty}::INFINITY")
-    } else if infinite {
-        format!("{ty}::NEG_INFINITY")
-    } else {
-        format!("{value:?}")
-    }
-}
-
-impl BakeLiteral for Q16_16 {
-    fn rust_type() -> String {
-        "cardray::Q16_16".to_owned()
-    }
-    fn literal(self) -> String {
-        format!("cardray::Q16_16::from_bits({})", self.to_bits())
-    }
-}
-
-impl BakeLiteral for Q32_32 {
-    fn rust_type() -> String {
-        "cardray::Q32_32".to_owned()
-    }
-    fn literal(self) -> String {
-        format!("cardray::Q32_32::from_bits({})", self.to_bits())
-    }
-}
-
-impl<T: BakeLiteral + num::FastMath> BakeLiteral for Fast<T> {
-    fn rust_type() -> String {
-        format!("cardray::Fast<{}>", T::rust_type())
-    }
-    fn literal(self) -> String {
-        format!("cardray::Fast({})", self.0.literal())
-    }
+    crate::output::write_atomically(output, source.as_bytes())
+        .map_err(|e| format!("{}: {e}", output.display()))
 }
 
 /// `Vec3::new(x, y, z)` of literals.
-pub(crate) fn vec_literal<R: BakeLiteral>(v: Vec3<R>) -> String {
+pub(crate) fn vec_literal<R: HostReal>(v: Vec3<R>) -> String {
     format!(
         "cardray::Vec3::new({}, {}, {})",
         v.x.literal(),
@@ -372,40 +199,16 @@ pub(crate) fn vec_literal<R: BakeLiteral>(v: Vec3<R>) -> String {
     )
 }
 
-/// Something to bake in a number format chosen at run time: [`with_bake_real`] calls
-/// [`InBakeReal::call`] with the matching type.
-pub(crate) trait InBakeReal {
-    /// What the call returns.
-    type Output;
-    /// Does it in `R`.
-    fn call<R: BakeLiteral>(self) -> Self::Output;
-}
-
-/// Calls `job` with the Rust type of `real` and `math` (`Fast<Q16_16>` for Q16.16, fast):
-/// the same types as `cardray render --real ... --math ...`.
-pub(crate) fn with_bake_real<J: InBakeReal>(real: BakeReal, math: BakeMath, job: J) -> J::Output {
-    match (real, math) {
-        (BakeReal::F32, BakeMath::Exact) => job.call::<f32>(),
-        (BakeReal::F64, BakeMath::Exact) => job.call::<f64>(),
-        (BakeReal::Q16_16, BakeMath::Exact) => job.call::<Q16_16>(),
-        (BakeReal::Q32_32, BakeMath::Exact) => job.call::<Q32_32>(),
-        (BakeReal::F32, BakeMath::Fast) => job.call::<Fast<f32>>(),
-        (BakeReal::F64, BakeMath::Fast) => job.call::<Fast<f64>>(),
-        (BakeReal::Q16_16, BakeMath::Fast) => job.call::<Fast<Q16_16>>(),
-        (BakeReal::Q32_32, BakeMath::Fast) => job.call::<Fast<Q32_32>>(),
-    }
-}
-
 /// The `--real ... --math ...` arguments that regenerate a file.
-pub(crate) fn format_arguments(real: BakeReal, math: BakeMath) -> String {
+pub(crate) fn format_arguments(real: Format, math: Maths) -> String {
     match math {
-        BakeMath::Exact => format!("--real {}", real.name()),
-        BakeMath::Fast => format!("--real {} --math fast", real.name()),
+        Maths::Exact => format!("--real {}", real.arg()),
+        Maths::Fast => format!("--real {} --math fast", real.arg()),
     }
 }
 
 /// The lines every baked file starts with, and the number format's type.
-pub(crate) fn write_preamble<R: BakeLiteral>(s: &mut String, what: &str, regenerate: &str) {
+pub(crate) fn write_preamble<R: HostReal>(s: &mut String, what: &str, regenerate: &str) {
     let _ = writeln!(s, "{HEADER_LINE}");
     let _ = writeln!(s, "// {what}");
     let _ = writeln!(s, "// Regenerate: {regenerate}");
@@ -416,6 +219,50 @@ pub(crate) fn write_preamble<R: BakeLiteral>(s: &mut String, what: &str, regener
         R::NAME
     );
     let _ = writeln!(s, "pub type BakedReal = {};", R::rust_type());
+}
+
+/// Writes a `static` array: its doc comment (`doc`, a line of `///` per line), the `allow`
+/// that float literals need, and one item a line.
+pub(crate) fn write_static_array(
+    s: &mut String,
+    doc: &str,
+    name: &str,
+    ty: &str,
+    items: &[String],
+) {
+    for line in doc.lines() {
+        let _ = writeln!(s, "/// {line}");
+    }
+    let _ = writeln!(s, "{ALLOW_FLOAT_LITERALS}");
+    let _ = writeln!(s, "pub static {name}: [{ty}; {}] = [", items.len());
+    for item in items {
+        let _ = writeln!(s, "    {item},");
+    }
+    let _ = writeln!(s, "];");
+}
+
+/// The lints that exact float literals (`3.14159...`, 17 digits) trip.
+pub(crate) const ALLOW_FLOAT_LITERALS: &str =
+    "#[allow(clippy::approx_constant, clippy::excessive_precision)]";
+
+/// Writes `BakedRenderer` (a `renderer<'static, BakedReal>`) and `renderer()`, which calls
+/// `renderer::constructor`.
+pub(crate) fn write_renderer(s: &mut String, renderer: &str, constructor: &str) {
+    let name = constructor.split('(').next().unwrap_or(constructor);
+    let _ = writeln!(s, "/// The renderer this scene is drawn with.");
+    let _ = writeln!(
+        s,
+        "pub type BakedRenderer = {renderer}<'static, BakedReal>;"
+    );
+    let _ = writeln!(
+        s,
+        "/// The scene's renderer, checked (`{renderer}::{name}`)."
+    );
+    let _ = writeln!(
+        s,
+        "pub fn renderer() -> Result<BakedRenderer, cardray::SceneError> {{\n    \
+         {renderer}::{constructor}\n}}"
+    );
 }
 
 /// Writes `REPORT`: the settings as `key: value` text for the firmware's report.
@@ -441,17 +288,14 @@ struct MinrayJob<'a> {
     options: &'a BakeOptions,
 }
 
-impl InBakeReal for MinrayJob<'_> {
+impl InFormat for MinrayJob<'_> {
     type Output = Result<String, SceneFileError>;
-    fn call<R: BakeLiteral>(self) -> Self::Output {
+    fn call<R: HostReal>(self) -> Self::Output {
         bake_as::<R>(self.file, self.options)
     }
 }
 
-fn bake_as<R: BakeLiteral>(
-    file: &SceneFile,
-    options: &BakeOptions,
-) -> Result<String, SceneFileError> {
+fn bake_as<R: HostReal>(file: &SceneFile, options: &BakeOptions) -> Result<String, SceneFileError> {
     let spheres: Vec<minray::Sphere<R>> =
         file.spheres.iter().map(minray::Sphere::from_f64).collect();
     let ambient = Vec3::<R>::from_f64(file.ambient);
@@ -532,42 +376,34 @@ fn bake_as<R: BakeLiteral>(
          for\n/// this picture; `cardray::minray::Renderer::with_focal_length` takes it, so firmware \
          needs no `tan`."
     );
+    let _ = writeln!(s, "{ALLOW_FLOAT_LITERALS}");
     let _ = writeln!(
         s,
-        "#[allow(clippy::approx_constant, clippy::excessive_precision)]\n\
-         pub const FOCAL_LENGTH: BakedReal = {};",
+        "pub const FOCAL_LENGTH: BakedReal = {};",
         focal.literal()
     );
-    let _ = writeln!(
-        s,
-        "/// The spheres, in file order: centre x y z, colour r g b, radius, kd ks kt kl ir."
+    let rows: Vec<String> = spheres
+        .iter()
+        .map(|sphere| {
+            let numbers: Vec<String> = sphere.to_minray().iter().map(|v| v.literal()).collect();
+            format!(
+                "cardray::minray::Sphere::from_minray([{}])",
+                numbers.join(", ")
+            )
+        })
+        .collect();
+    write_static_array(
+        &mut s,
+        "The spheres, in file order: centre x y z, colour r g b, radius, kd ks kt kl ir.",
+        "SPHERES",
+        "cardray::minray::Sphere<BakedReal>",
+        &rows,
     );
-    let _ = writeln!(
-        s,
-        "#[allow(clippy::approx_constant, clippy::excessive_precision)]"
-    );
-    let _ = writeln!(
-        s,
-        "pub static SPHERES: [cardray::minray::Sphere<BakedReal>; {}] = [",
-        spheres.len()
-    );
-    for sphere in &spheres {
-        let numbers: Vec<String> = sphere.to_minray().iter().map(|v| v.literal()).collect();
-        let _ = writeln!(
-            s,
-            "    cardray::minray::Sphere::from_minray([{}]),",
-            numbers.join(", ")
-        );
-    }
-    let _ = writeln!(s, "];");
     let _ = writeln!(
         s,
         "/// The scene: the spheres, the ambient colour and the angle of view."
     );
-    let _ = writeln!(
-        s,
-        "#[allow(clippy::approx_constant, clippy::excessive_precision)]"
-    );
+    let _ = writeln!(s, "{ALLOW_FLOAT_LITERALS}");
     let _ = writeln!(
         s,
         "pub static SCENE: cardray::minray::Scene<'static, BakedReal> = cardray::minray::Scene::new(\n    \
@@ -575,19 +411,10 @@ fn bake_as<R: BakeLiteral>(
         vec_literal(ambient),
         file.aov_degrees.literal()
     );
-    let _ = writeln!(s, "/// The renderer this scene is drawn with.");
-    let _ = writeln!(
-        s,
-        "pub type BakedRenderer = cardray::minray::Renderer<'static, BakedReal>;"
-    );
-    let _ = writeln!(
-        s,
-        "/// The scene's renderer, checked (`cardray::minray::Renderer::with_focal_length`)."
-    );
-    let _ = writeln!(
-        s,
-        "pub fn renderer() -> Result<BakedRenderer, cardray::SceneError> {{\n    \
-         cardray::minray::Renderer::with_focal_length(&SCENE, &SETTINGS, FOCAL_LENGTH)\n}}"
+    write_renderer(
+        &mut s,
+        "cardray::minray::Renderer",
+        "with_focal_length(&SCENE, &SETTINGS, FOCAL_LENGTH)",
     );
     write_report(
         &mut s,
@@ -610,6 +437,7 @@ fn bake_as<R: BakeLiteral>(
 mod tests {
     use super::*;
     use crate::scene_file::parse_minray_header;
+    use cardray::{Q16_16, Q32_32};
 
     const MINRAY_H: &str = include_str!("../../examples/scenes/minray.h");
 
@@ -641,15 +469,15 @@ mod tests {
         assert_eq!(
             options,
             BakeOptions {
-                real: BakeReal::F32,
-                math: BakeMath::Exact,
+                real: Format::F32,
+                math: Maths::Exact,
                 width: 512,
                 height: 512,
                 depth: 3,
                 variant: minray::Variant::Listing
             }
         );
-        for real in [BakeReal::F32, BakeReal::F64] {
+        for real in [Format::F32, Format::F64] {
             let source = bake(&file, &BakeOptions { real, ..options }).unwrap();
             assert!(source.starts_with(HEADER_LINE), "{source}");
             for row in [
@@ -685,7 +513,7 @@ mod tests {
             let f64_source = bake(
                 &file,
                 &BakeOptions {
-                    real: BakeReal::F64,
+                    real: Format::F64,
                     ..options
                 },
             )
@@ -729,7 +557,7 @@ mod tests {
         let f64_source = bake(
             &file,
             &BakeOptions {
-                real: BakeReal::F64,
+                real: Format::F64,
                 ..options
             },
         )
@@ -757,7 +585,7 @@ mod tests {
         let file = minray();
         let options = BakeOptions::with_overrides(
             &file,
-            BakeReal::F64,
+            Format::F64,
             Some(32),
             Some(5),
             Some(minray::Variant::Card),
@@ -769,7 +597,7 @@ mod tests {
         assert!(source.contains("cardray::minray::Variant::Card;"));
         assert!(source.contains("--real f64"));
         assert_eq!(
-            BakeOptions::with_overrides(&file, BakeReal::F32, None, None, None),
+            BakeOptions::with_overrides(&file, Format::F32, None, None, None),
             BakeOptions::from_file(&file)
         );
     }
@@ -791,7 +619,7 @@ mod tests {
         let e = bake(&file, &BakeOptions::from_file(&file)).unwrap_err();
         assert_eq!(e.line, Some(7), "{e}");
         let f64_options = BakeOptions {
-            real: BakeReal::F64,
+            real: Format::F64,
             ..BakeOptions::from_file(&file)
         };
         assert!(bake(&file, &f64_options).is_ok());
@@ -810,8 +638,8 @@ mod tests {
     #[test]
     fn fixed_point_literals_are_the_host_conversions_raw_bits() {
         let file = minray();
-        for math in [BakeMath::Exact, BakeMath::Fast] {
-            for real in [BakeReal::Q16_16, BakeReal::Q32_32] {
+        for math in [Maths::Exact, Maths::Fast] {
+            for real in [Format::Q16_16, Format::Q32_32] {
                 let options = BakeOptions {
                     real,
                     math,
@@ -824,7 +652,7 @@ mod tests {
                 assert_eq!(rows.len(), 5);
                 for (sphere, row) in file.spheres.iter().zip(&rows) {
                     let want: Vec<i64> = match real {
-                        BakeReal::Q16_16 => minray::Sphere::<Q16_16>::from_f64(sphere)
+                        Format::Q16_16 => minray::Sphere::<Q16_16>::from_f64(sphere)
                             .to_minray()
                             .iter()
                             .map(|v| i64::from(v.to_bits()))
@@ -844,7 +672,7 @@ mod tests {
                     .unwrap()
                     .trim_end_matches(';');
                 let want = match real {
-                    BakeReal::Q16_16 => i64::from(
+                    Format::Q16_16 => i64::from(
                         minray::Camera::<Q16_16>::new(128, 128, 25.0)
                             .unwrap()
                             .focal_length()
@@ -857,16 +685,16 @@ mod tests {
                 };
                 assert_eq!(raw_bits(focal), want);
                 let ty = match (real, math) {
-                    (BakeReal::Q16_16, BakeMath::Exact) => "cardray::Q16_16",
-                    (BakeReal::Q32_32, BakeMath::Exact) => "cardray::Q32_32",
-                    (BakeReal::Q16_16, BakeMath::Fast) => "cardray::Fast<cardray::Q16_16>",
+                    (Format::Q16_16, Maths::Exact) => "cardray::Q16_16",
+                    (Format::Q32_32, Maths::Exact) => "cardray::Q32_32",
+                    (Format::Q16_16, Maths::Fast) => "cardray::Fast<cardray::Q16_16>",
                     _ => "cardray::Fast<cardray::Q32_32>",
                 };
                 assert!(
                     source.contains(&format!("pub type BakedReal = {ty};")),
                     "{source}"
                 );
-                if math == BakeMath::Fast {
+                if math == Maths::Fast {
                     assert!(source.contains("--math fast"));
                     assert!(source.contains("cardray::Fast(cardray::Q"));
                 }
@@ -878,7 +706,7 @@ mod tests {
     fn fast_floats_are_wrapped_floats() {
         let file = minray();
         let options = BakeOptions {
-            math: BakeMath::Fast,
+            math: Maths::Fast,
             ..BakeOptions::from_file(&file)
         };
         let source = bake(&file, &options).unwrap();
@@ -901,13 +729,13 @@ mod tests {
                     0, 406, 0, 1, 1, 1, 1, 1, 0, 0, 0, 1 };\n";
         let file = parse_minray_header(Path::new("far.h"), text).unwrap();
         let q16 = BakeOptions {
-            real: BakeReal::Q16_16,
+            real: Format::Q16_16,
             ..BakeOptions::from_file(&file)
         };
         let e = bake(&file, &q16).unwrap_err();
         assert!(e.message.contains("Q16.16"), "{e}");
         let q32 = BakeOptions {
-            real: BakeReal::Q32_32,
+            real: Format::Q32_32,
             ..q16
         };
         assert!(bake(&file, &q32).is_ok());
@@ -928,7 +756,7 @@ mod tests {
         let ok = bake_scene(
             &any,
             &BakeChoices {
-                real: BakeReal::Q32_32,
+                real: Format::Q32_32,
                 size: Some(16),
                 ..BakeChoices::default()
             },
@@ -936,17 +764,5 @@ mod tests {
         .unwrap();
         assert!(ok.contains("pub const WIDTH: u32 = 16;"));
         assert!(ok.contains("pub fn renderer()"));
-    }
-
-    #[test]
-    fn real_names_parse() {
-        assert_eq!("f32".parse(), Ok(BakeReal::F32));
-        assert_eq!("f64".parse(), Ok(BakeReal::F64));
-        assert!("f16".parse::<BakeReal>().is_err());
-        assert_eq!("q16.16".parse(), Ok(BakeReal::Q16_16));
-        assert_eq!("Q32.32".parse(), Ok(BakeReal::Q32_32));
-        assert_eq!("fast".parse(), Ok(BakeMath::Fast));
-        assert!("quick".parse::<BakeMath>().is_err());
-        assert_eq!(BakeReal::default().name(), "f32");
     }
 }

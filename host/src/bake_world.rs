@@ -1,24 +1,9 @@
-//! `cardray bake` for lecture scenes (`model = "phong"`): the [`cardray::whitted::World`] as statics.
-//!
+//! `cardray bake` for lecture scenes (`model = "phong"`): the [`cardray::whitted::World`] as
+//! statics `MATERIALS`, `LIGHTS`, one `VERTICES_i` per polygon, `OBJECTS` (transforms as
+//! [`cardray::geom::Transform::from_parts`]) and `WORLD`, with the [`whitted::Settings`].
 //! The scene is converted with [`WorldFile::data`], exactly as `cardray render` converts it
-//! (transforms inverted in `f64`, then every number rounded once to the format), checked
-//! with [`whitted::Renderer::new`], and written as:
-//!
-//! ```text
-//! pub static MATERIALS: [cardray::whitted::Material<BakedReal>; 8] = [cardray::whitted::Material { ... }, ...];
-//! pub static LIGHTS: [cardray::whitted::Light<BakedReal>; 2] = [cardray::whitted::Light::Point { ... }, ...];
-//! pub static VERTICES_0: [cardray::Vec3<BakedReal>; 6] = [...];    // one per polygon
-//! pub static OBJECTS: [cardray::whitted::Object<'static, BakedReal>; 8] = [
-//!     cardray::whitted::Object {
-//!         shape: cardray::shapes::Shape::Cylinder(cardray::shapes::Cylinder::new(...)),
-//!         transform: Some(cardray::geom::Transform::from_parts(...)),
-//!         material: 7,
-//!     },
-//!     ...
-//! ];
-//! pub static WORLD: cardray::whitted::World<'static, BakedReal> = cardray::whitted::World::new(&OBJECTS, ...);
-//! pub const SETTINGS: cardray::whitted::Settings = ...;
-//! ```
+//! (transforms inverted in `f64`, then every number rounded once to the format), and
+//! checked with [`whitted::Renderer::new`].
 
 use std::fmt::Write as _;
 
@@ -26,16 +11,18 @@ use cardray::shapes::{Extent, FillRule};
 use cardray::{MAX_DEPTH, Vec3, geom, whitted};
 
 use super::{
-    BakeChoices, BakeLiteral, BakeMath, BakeReal, InBakeReal, format_arguments, vec_literal,
-    with_bake_real, write_preamble, write_report,
+    ALLOW_FLOAT_LITERALS as ALLOW, BakeChoices, format_arguments, vec_literal, write_preamble,
+    write_renderer, write_report, write_static_array,
 };
+use crate::formats::{Format, HostReal, InFormat, Maths, with_format};
 use crate::scene_file::{
-    DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, SceneFileError, ShapeSpec, WorldFile,
+    DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, ObjectSpec, SceneFileError, ShapeSpec,
+    WorldFile,
 };
 
 /// Where a pixel's camera rays go (`--sampling`, `CARDRAY_SAMPLING`); the numbers come from
 /// the scene file or `--samples`, as for `cardray render`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum SamplingChoice {
     /// One ray through the pixel centre.
     Centre,
@@ -48,6 +35,16 @@ pub enum SamplingChoice {
 }
 
 impl SamplingChoice {
+    /// The kind of `sampling`.
+    pub const fn of(sampling: whitted::Sampling) -> Self {
+        match sampling {
+            whitted::Sampling::Centre => Self::Centre,
+            whitted::Sampling::Regular { .. } => Self::Regular,
+            whitted::Sampling::Jittered { .. } => Self::Jittered,
+            whitted::Sampling::Adaptive { .. } => Self::Adaptive,
+        }
+    }
+
     /// The command line's name.
     pub const fn name(self) -> &'static str {
         match self {
@@ -75,9 +72,9 @@ impl std::str::FromStr for SamplingChoice {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WorldBakeOptions {
     /// The number format of the statics.
-    pub real: BakeReal,
+    pub real: Format,
     /// Exact or fast maths.
-    pub math: BakeMath,
+    pub math: Maths,
     /// Picture size, depth, sampling and seed.
     pub settings: whitted::Settings,
 }
@@ -115,13 +112,7 @@ fn sampling(
     kind: Option<SamplingChoice>,
     samples: Option<u32>,
 ) -> Result<whitted::Sampling, String> {
-    let file_kind = match file {
-        whitted::Sampling::Centre => SamplingChoice::Centre,
-        whitted::Sampling::Regular { .. } => SamplingChoice::Regular,
-        whitted::Sampling::Jittered { .. } => SamplingChoice::Jittered,
-        whitted::Sampling::Adaptive { .. } => SamplingChoice::Adaptive,
-    };
-    let chosen = kind.unwrap_or(file_kind);
+    let chosen = kind.unwrap_or(SamplingChoice::of(file));
     let file_n = match file {
         whitted::Sampling::Regular { n } | whitted::Sampling::Jittered { n } => Some(n),
         _ => None,
@@ -178,7 +169,7 @@ pub fn bake_world(file: &WorldFile, options: &WorldBakeOptions) -> Result<String
             max: MAX_DEPTH,
         }));
     }
-    with_bake_real(options.real, options.math, WorldJob { file, options })
+    with_format(options.real, options.math, WorldJob { file, options })
 }
 
 struct WorldJob<'a> {
@@ -186,16 +177,14 @@ struct WorldJob<'a> {
     options: &'a WorldBakeOptions,
 }
 
-impl InBakeReal for WorldJob<'_> {
+impl InFormat for WorldJob<'_> {
     type Output = Result<String, SceneFileError>;
-    fn call<R: BakeLiteral>(self) -> Self::Output {
+    fn call<R: HostReal>(self) -> Self::Output {
         world_as::<R>(self.file, self.options)
     }
 }
 
-const ALLOW: &str = "#[allow(clippy::approx_constant, clippy::excessive_precision)]";
-
-fn world_as<R: BakeLiteral>(
+fn world_as<R: HostReal>(
     file: &WorldFile,
     options: &WorldBakeOptions,
 ) -> Result<String, SceneFileError> {
@@ -274,81 +263,44 @@ fn world_as<R: BakeLiteral>(
     );
 
     // Materials, in file order (objects refer to them by index).
-    let _ = writeln!(s, "/// The materials, in file order.");
+    let mut doc = "The materials, in file order.".to_owned();
     for (i, m) in file.materials.iter().enumerate() {
-        let _ = writeln!(s, "/// - {i}: `{}`", m.name.replace('`', "'"));
+        let _ = write!(doc, "\n- {i}: `{}`", m.name.replace('`', "'"));
     }
-    let _ = writeln!(s, "{ALLOW}");
-    let _ = writeln!(
-        s,
-        "pub static MATERIALS: [cardray::whitted::Material<BakedReal>; {}] = [",
-        data.materials.len()
+    let materials: Vec<String> = data.materials.iter().map(material_literal).collect();
+    write_static_array(
+        &mut s,
+        &doc,
+        "MATERIALS",
+        "cardray::whitted::Material<BakedReal>",
+        &materials,
     );
-    for m in &data.materials {
-        let _ = writeln!(
-            s,
-            "    cardray::whitted::Material {{\n        colour: {},\n        ambient: {},\n        \
-             diffuse: {},\n        specular: {},\n        shininess: {},\n        \
-             reflection: {},\n        transmission: {},\n        refractive_index: {},\n    }},",
-            vec_literal(m.colour),
-            m.ambient.literal(),
-            m.diffuse.literal(),
-            m.specular.literal(),
-            m.shininess,
-            m.reflection.literal(),
-            m.transmission.literal(),
-            m.refractive_index.literal()
-        );
-    }
-    let _ = writeln!(s, "];");
-
-    let _ = writeln!(s, "/// The lights, in file order.");
-    let _ = writeln!(s, "{ALLOW}");
-    let _ = writeln!(
-        s,
-        "pub static LIGHTS: [cardray::whitted::Light<BakedReal>; {}] = [",
-        data.lights.len()
+    let lights: Vec<String> = data.lights.iter().map(light_literal).collect();
+    write_static_array(
+        &mut s,
+        "The lights, in file order.",
+        "LIGHTS",
+        "cardray::whitted::Light<BakedReal>",
+        &lights,
     );
-    for l in &data.lights {
-        let _ = writeln!(s, "    {},", light_literal(l));
-    }
-    let _ = writeln!(s, "];");
-
     for (i, vertices) in data.vertex_arrays.iter().enumerate() {
-        let _ = writeln!(s, "/// The vertices of polygon array {i}.");
-        let _ = writeln!(s, "{ALLOW}");
-        let _ = writeln!(
-            s,
-            "pub static VERTICES_{i}: [cardray::Vec3<BakedReal>; {}] = [",
-            vertices.len()
+        let vertices: Vec<String> = vertices.iter().map(|&v| vec_literal(v)).collect();
+        write_static_array(
+            &mut s,
+            &format!("The vertices of polygon array {i}."),
+            &format!("VERTICES_{i}"),
+            "cardray::Vec3<BakedReal>",
+            &vertices,
         );
-        for &v in vertices {
-            let _ = writeln!(s, "    {},", vec_literal(v));
-        }
-        let _ = writeln!(s, "];");
     }
-
-    let _ = writeln!(s, "/// The objects, in file order.");
-    let _ = writeln!(s, "{ALLOW}");
-    let _ = writeln!(
-        s,
-        "pub static OBJECTS: [cardray::whitted::Object<'static, BakedReal>; {}] = [",
-        data.objects.len()
+    let objects: Vec<String> = data.objects.iter().map(object_literal).collect();
+    write_static_array(
+        &mut s,
+        "The objects, in file order.",
+        "OBJECTS",
+        "cardray::whitted::Object<'static, BakedReal>",
+        &objects,
     );
-    for o in &data.objects {
-        let transform = match &o.transform {
-            None => "None".to_owned(),
-            Some(t) => format!("Some({})", transform_literal(t)),
-        };
-        let _ = writeln!(
-            s,
-            "    cardray::whitted::Object {{\n        shape: {},\n        transform: {transform},\n        \
-             material: {},\n    }},",
-            shape_literal(&o.shape),
-            o.material
-        );
-    }
-    let _ = writeln!(s, "];");
 
     let camera = match data.camera {
         whitted::Camera::Minray { aov_degrees } => format!(
@@ -379,19 +331,10 @@ fn world_as<R: BakeLiteral>(
         vec_literal(data.ambient),
         vec_literal(data.background)
     );
-    let _ = writeln!(s, "/// The renderer this scene is drawn with.");
-    let _ = writeln!(
-        s,
-        "pub type BakedRenderer = cardray::whitted::Renderer<'static, BakedReal>;"
-    );
-    let _ = writeln!(
-        s,
-        "/// The scene's renderer, checked (`cardray::whitted::Renderer::new`)."
-    );
-    let _ = writeln!(
-        s,
-        "pub fn renderer() -> Result<BakedRenderer, cardray::SceneError> {{\n    \
-         cardray::whitted::Renderer::new(&WORLD, &SETTINGS)\n}}"
+    write_renderer(
+        &mut s,
+        "cardray::whitted::Renderer",
+        "new(&WORLD, &SETTINGS)",
     );
     write_report(
         &mut s,
@@ -407,7 +350,36 @@ fn world_as<R: BakeLiteral>(
     Ok(s)
 }
 
-fn light_literal<R: BakeLiteral>(l: &whitted::Light<R>) -> String {
+fn material_literal<R: HostReal>(m: &whitted::Material<R>) -> String {
+    format!(
+        "cardray::whitted::Material {{\n        colour: {},\n        ambient: {},\n        \
+         diffuse: {},\n        specular: {},\n        shininess: {},\n        \
+         reflection: {},\n        transmission: {},\n        refractive_index: {},\n    }}",
+        vec_literal(m.colour),
+        m.ambient.literal(),
+        m.diffuse.literal(),
+        m.specular.literal(),
+        m.shininess,
+        m.reflection.literal(),
+        m.transmission.literal(),
+        m.refractive_index.literal()
+    )
+}
+
+fn object_literal<R: HostReal>(o: &ObjectSpec<R>) -> String {
+    let transform = match &o.transform {
+        None => "None".to_owned(),
+        Some(t) => format!("Some({})", transform_literal(t)),
+    };
+    format!(
+        "cardray::whitted::Object {{\n        shape: {},\n        transform: {transform},\n        \
+         material: {},\n    }}",
+        shape_literal(&o.shape),
+        o.material
+    )
+}
+
+fn light_literal<R: HostReal>(l: &whitted::Light<R>) -> String {
     match *l {
         whitted::Light::Point { position, colour } => format!(
             "cardray::whitted::Light::Point {{ position: {}, colour: {} }}",
@@ -447,7 +419,7 @@ fn light_literal<R: BakeLiteral>(l: &whitted::Light<R>) -> String {
     }
 }
 
-fn extent_literal<R: BakeLiteral>(e: &Extent<R>) -> String {
+fn extent_literal<R: HostReal>(e: &Extent<R>) -> String {
     match *e {
         Extent::Infinite => "cardray::shapes::Extent::Infinite".to_owned(),
         Extent::Capped { z_min, z_max } => format!(
@@ -458,7 +430,7 @@ fn extent_literal<R: BakeLiteral>(e: &Extent<R>) -> String {
     }
 }
 
-fn shape_literal<R: BakeLiteral>(shape: &ShapeSpec<R>) -> String {
+fn shape_literal<R: HostReal>(shape: &ShapeSpec<R>) -> String {
     let p = "cardray::shapes";
     match *shape {
         ShapeSpec::Sphere { centre, radius } => format!(
@@ -514,7 +486,7 @@ fn shape_literal<R: BakeLiteral>(shape: &ShapeSpec<R>) -> String {
     }
 }
 
-fn affine_literal<R: BakeLiteral>(a: &geom::Affine<R>) -> String {
+fn affine_literal<R: HostReal>(a: &geom::Affine<R>) -> String {
     format!(
         "cardray::geom::Affine {{ rows: [{}, {}, {}], translation: {} }}",
         vec_literal(a.rows[0]),
@@ -524,7 +496,7 @@ fn affine_literal<R: BakeLiteral>(a: &geom::Affine<R>) -> String {
     )
 }
 
-fn transform_literal<R: BakeLiteral>(t: &geom::Transform<R>) -> String {
+fn transform_literal<R: HostReal>(t: &geom::Transform<R>) -> String {
     let n = t.normal_rows();
     format!(
         "cardray::geom::Transform::from_parts(\n            {},\n            {},\n            [{}, {}, {}],\n        )",

@@ -1,14 +1,17 @@
 //! `cardray`: renders minray and lecture scenes from the command line.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use cardray::{MAX_DEPTH, MAX_SIDE, Real, RenderError, SceneError, minray};
+use cardray::{MAX_DEPTH, MAX_SIDE, minray};
 use cardray_host::analyze;
-use cardray_host::output::{AtomicPicture, PictureFormat};
-use cardray_host::parallel::{self, Threads};
-use cardray_host::scene_file::{self, AnyScene, SceneFile};
+use cardray_host::bake::SamplingChoice;
+use cardray_host::formats::{self, Format, Maths};
+use cardray_host::output::PictureFormat;
+use cardray_host::parallel::Threads;
+use cardray_host::render::{Job, MinraySettings};
+use cardray_host::scene_file::{self, AnyScene};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 mod render_world;
@@ -42,12 +45,12 @@ struct BakeArgs {
     #[arg(short, long)]
     output: PathBuf,
     /// Number format of the statics.
-    #[arg(long, value_enum, default_value_t = RealArg::F32)]
-    real: RealArg,
+    #[arg(long, value_enum, default_value_t = Format::F32)]
+    real: Format,
     /// Square roots and trigonometry: `exact` or `fast` (`cardray::Fast<T>`; the firmware
     /// then needs the core's `fast-math` feature).
-    #[arg(long, value_enum, default_value_t = MathArg::Exact)]
-    math: MathArg,
+    #[arg(long, value_enum, default_value_t = Maths::Exact)]
+    math: Maths,
     /// Square picture of N x N pixels (overrides the scene's size).
     #[arg(long, value_name = "N",
           value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE)))]
@@ -61,7 +64,7 @@ struct BakeArgs {
     minray_variant: Option<VariantArg>,
     /// Lecture scenes: where a pixel's camera rays go (overrides `[render] sampling`).
     #[arg(long, value_enum)]
-    sampling: Option<SamplingArg>,
+    sampling: Option<SamplingChoice>,
     /// Lecture scenes: rays per axis for regular and jittered sampling.
     #[arg(long, value_name = "N",
           value_parser = clap::value_parser!(u32).range(1..=i64::from(cardray::whitted::MAX_SAMPLES_PER_AXIS)))]
@@ -91,12 +94,12 @@ struct RenderArgs {
           value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_SIDE)))]
     height: Option<u32>,
     /// Number format to compute in.
-    #[arg(long, value_enum, default_value_t = RealArg::F64)]
-    real: RealArg,
+    #[arg(long, value_enum, default_value_t = Format::F64)]
+    real: Format,
     /// Square roots and trigonometry: `exact` (libm, correctly rounded) or `fast`
     /// (micromath's approximations with Newton steps), for any number format.
-    #[arg(long, value_enum, default_value_t = MathArg::Exact)]
-    math: MathArg,
+    #[arg(long, value_enum, default_value_t = Maths::Exact)]
+    math: Maths,
     /// minray's constant set: `listing` (the lecture notes' program, with its "sky") or
     /// `card` (the 1987 business card). Default: the scene's choice, else listing.
     #[arg(long, value_enum)]
@@ -111,7 +114,7 @@ struct RenderArgs {
     hit_strategy: Option<StrategyArg>,
     /// Lecture scenes: where a pixel's camera rays go (overrides `[render] sampling`).
     #[arg(long, value_enum)]
-    sampling: Option<SamplingArg>,
+    sampling: Option<SamplingChoice>,
     /// Lecture scenes: rays per axis for regular and jittered sampling (N x N a pixel).
     #[arg(long, value_name = "N",
           value_parser = clap::value_parser!(u32).range(1..=i64::from(cardray::whitted::MAX_SAMPLES_PER_AXIS)))]
@@ -134,48 +137,6 @@ struct RenderArgs {
     quiet: bool,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum RealArg {
-    F64,
-    F32,
-    /// Fixed point, 32 integer and 32 fraction bits (`i64`).
-    #[value(name = "q32.32")]
-    Q32,
-    /// Fixed point, 16 integer and 16 fraction bits (`i32`): for FPU-less parts.
-    #[value(name = "q16.16")]
-    Q16,
-}
-
-/// Square roots and trigonometry: libm's correctly rounded ones, or micromath's
-/// approximations refined by Newton steps (`cardray::Fast`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum MathArg {
-    Exact,
-    Fast,
-}
-
-/// Calls `$run::<R>()` with `R` the number format and maths the command line names, and
-/// gives `(result, name)`.
-macro_rules! with_real {
-    ($real:expr, $math:expr, $run:ident ( $($arg:expr),* )) => {
-        match ($real, $math) {
-            (RealArg::F64, MathArg::Exact) => ($run::<f64>($($arg),*), "f64"),
-            (RealArg::F32, MathArg::Exact) => ($run::<f32>($($arg),*), "f32"),
-            (RealArg::Q32, MathArg::Exact) => ($run::<cardray::Q32_32>($($arg),*), "Q32.32"),
-            (RealArg::Q16, MathArg::Exact) => ($run::<cardray::Q16_16>($($arg),*), "Q16.16"),
-            (RealArg::F64, MathArg::Fast) => ($run::<cardray::Fast<f64>>($($arg),*), "f64, fast maths"),
-            (RealArg::F32, MathArg::Fast) => ($run::<cardray::Fast<f32>>($($arg),*), "f32, fast maths"),
-            (RealArg::Q32, MathArg::Fast) => {
-                ($run::<cardray::Fast<cardray::Q32_32>>($($arg),*), "Q32.32, fast maths")
-            }
-            (RealArg::Q16, MathArg::Fast) => {
-                ($run::<cardray::Fast<cardray::Q16_16>>($($arg),*), "Q16.16, fast maths")
-            }
-        }
-    };
-}
-pub(crate) use with_real;
-
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum VariantArg {
     Card,
@@ -188,48 +149,22 @@ enum StrategyArg {
     Robust,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum SamplingArg {
-    /// One ray through the pixel centre.
-    Centre,
-    /// N x N rays on a regular grid.
-    Regular,
-    /// N x N rays, each at a random place in its cell.
-    Jittered,
-    /// Corners first, subdivided where they differ.
-    Adaptive,
-}
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Chart(args) => report(cardray_host::chart::run(&args)),
         Command::Analyze(args) => report(analyze::run(&args)),
-        Command::Render(args) => match render_command(&args) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(message) => {
-                eprintln!("cardray: {message}");
-                ExitCode::FAILURE
-            }
-        },
+        Command::Render(args) => report(render_command(&args)),
         Command::Bake(args) => report(bake_command(&args)),
     }
 }
 
 /// `cardray bake`: the command line's choices to the bake.
 fn bake_command(args: &BakeArgs) -> Result<(), String> {
-    use cardray_host::bake::{BakeChoices, BakeMath, BakeReal, SamplingChoice};
+    use cardray_host::bake::BakeChoices;
     let choices = BakeChoices {
-        real: match args.real {
-            RealArg::F64 => BakeReal::F64,
-            RealArg::F32 => BakeReal::F32,
-            RealArg::Q32 => BakeReal::Q32_32,
-            RealArg::Q16 => BakeReal::Q16_16,
-        },
-        math: match args.math {
-            MathArg::Exact => BakeMath::Exact,
-            MathArg::Fast => BakeMath::Fast,
-        },
+        real: args.real,
+        math: args.math,
         size: args.size,
         height: None,
         depth: args.depth,
@@ -237,12 +172,7 @@ fn bake_command(args: &BakeArgs) -> Result<(), String> {
             VariantArg::Card => minray::Variant::Card,
             VariantArg::Listing => minray::Variant::Listing,
         }),
-        sampling: args.sampling.map(|s| match s {
-            SamplingArg::Centre => SamplingChoice::Centre,
-            SamplingArg::Regular => SamplingChoice::Regular,
-            SamplingArg::Jittered => SamplingChoice::Jittered,
-            SamplingArg::Adaptive => SamplingChoice::Adaptive,
-        }),
+        sampling: args.sampling,
         samples: args.samples,
         seed: args.seed,
     };
@@ -283,20 +213,18 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
     });
     let depth = args.depth.unwrap_or(file.depth);
     let started = Instant::now();
-    let job = Job {
+    let job = Job::Minray {
         file: &file,
-        output: &args.output,
-        format,
-        width,
-        height,
-        depth,
-        variant,
-        threads: args
-            .threads
-            .map_or(Threads::AllCores, |n| Threads::Count(n as usize)),
+        settings: MinraySettings {
+            width,
+            height,
+            depth,
+            variant,
+            hit_strategy: strategy,
+        },
     };
-    let (chosen, real) = with_real!(args.real, args.math, run_minray(&job, strategy));
-    let chosen = chosen?;
+    let (_, chosen) = job.to_file((args.real, args.math), &args.output, format, threads(args))?;
+    let chosen = chosen.expect("a minray render names its hit strategy");
     // f64's default arithmetic is the original's, for byte identity; far away it acnes.
     let far = (strategy.is_none() && chosen == minray::HitStrategy::Original)
         .then(|| analyze::original_arithmetic_acne_reach(&file))
@@ -307,87 +235,22 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
             analyze::original_arithmetic_advice(reach)
         );
     }
-    let strategy = chosen;
     if !args.quiet {
         eprintln!(
             "cardray: {} -> {} ({width}x{height}, {}, {} constants, depth {depth}, {} hits) in {:.2} s",
             args.scene.display(),
             args.output.display(),
-            real,
+            formats::describe(args.real, args.math),
             variant.name(),
-            strategy.name(),
+            chosen.name(),
             started.elapsed().as_secs_f64()
         );
     }
     Ok(())
 }
 
-fn run_minray<R: Real + Sync>(
-    job: &Job<'_>,
-    strategy: Option<minray::HitStrategy>,
-) -> Result<minray::HitStrategy, String> {
-    job.run::<R>(strategy)
-}
-
-/// One render, independent of the number format.
-struct Job<'a> {
-    file: &'a SceneFile,
-    output: &'a Path,
-    format: PictureFormat,
-    width: u32,
-    height: u32,
-    depth: u32,
-    variant: minray::Variant,
-    threads: Threads,
-}
-
-impl Job<'_> {
-    fn run<R: Real + Sync>(
-        &self,
-        strategy: Option<minray::HitStrategy>,
-    ) -> Result<minray::HitStrategy, String> {
-        let spheres: Vec<minray::Sphere<R>> = self
-            .file
-            .spheres
-            .iter()
-            .map(minray::Sphere::from_f64)
-            .collect();
-        let scene = minray::Scene::new(
-            &spheres,
-            cardray::Vec3::from_f64(self.file.ambient),
-            self.file.aov_degrees,
-        );
-        let settings = minray::Settings {
-            width: self.width,
-            height: self.height,
-            depth: self.depth,
-            variant: self.variant,
-            hit_strategy: strategy.unwrap_or(cardray::minray::HitStrategy::default_for::<R>()),
-        };
-        let renderer = minray::Renderer::new(&scene, &settings).map_err(|e| self.describe(&e))?;
-        let mut picture = AtomicPicture::create(self.output, self.format, self.width, self.height)
-            .map_err(|e| e.to_string())?;
-        parallel::render(&renderer, self.threads, picture.sink()).map_err(|e| match e {
-            RenderError::Scene(e) => self.describe(&e),
-            RenderError::Sink { row, error } => format!(
-                "{}: writing failed at row {row}: {error}",
-                self.output.display()
-            ),
-        })?;
-        picture.commit().map_err(|e| e.to_string())?;
-        Ok(settings.hit_strategy)
-    }
-
-    /// Names the file and line for scene errors; settings errors are the command line's.
-    fn describe(&self, error: &SceneError) -> String {
-        match error {
-            SceneError::EmptyPicture { .. }
-            | SceneError::PictureTooLarge { .. }
-            | SceneError::DepthTooLarge { .. }
-            | SceneError::RowBufferTooShort { .. } => {
-                format!("settings: {error}")
-            }
-            _ => self.file.locate(error).to_string(),
-        }
-    }
+/// `--threads`, or one per core.
+fn threads(args: &RenderArgs) -> Threads {
+    args.threads
+        .map_or(Threads::AllCores, |n| Threads::Count(n as usize))
 }

@@ -1,8 +1,9 @@
-//! Picture files: binary or ASCII PPM streamed row by row, or PNG, written atomically.
+//! Files the host writes: pictures (binary or ASCII PPM streamed row by row, or PNG), and
+//! with [`write_atomically`] anything else, all atomically.
 //!
-//! A picture is written to a temporary file beside its destination and renamed into place
-//! only when complete, so a failed render (bad input found late, a full disk, an
-//! interrupted run) never leaves a partial picture under the requested name.
+//! A file is written to a temporary file beside its destination and renamed into place
+//! only when complete, so a failed run (bad input found late, a full disk, an interrupted
+//! run) never leaves a partial file under the requested name.
 
 use std::fmt;
 use std::io::{self, BufWriter, Write};
@@ -163,20 +164,7 @@ impl AtomicPicture {
         width: u32,
         height: u32,
     ) -> Result<Self, OutputError> {
-        let dir = match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p,
-            _ => Path::new("."),
-        };
-        let mut builder = tempfile::Builder::new();
-        builder.prefix(".cardray-").suffix(".partial");
-        // Temporary files are private (0600) by default; a picture is an ordinary file.
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::PermissionsExt;
-            builder.permissions(std::fs::Permissions::from_mode(0o644));
-        }
-        let temp = builder
-            .tempfile_in(dir)
+        let temp = temp_beside(path)
             .map_err(|e| OutputError::new(path, format!("cannot create a file there: {e}")))?;
         let writer = PictureWriter::new(BufWriter::new(temp), format, width, height)
             .map_err(|e| OutputError::new(path, e.to_string()))?;
@@ -204,6 +192,33 @@ impl AtomicPicture {
             .map_err(|e| OutputError::new(&path, e.error.to_string()))?;
         Ok(())
     }
+}
+
+/// A temporary file in `path`'s directory, readable as an ordinary file (0644): what
+/// becomes `path` when it is complete.
+fn temp_beside(path: &Path) -> io::Result<tempfile::NamedTempFile> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".cardray-").suffix(".partial");
+    // Temporary files are private (0600) by default; what is written here is not.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o644));
+    }
+    builder.tempfile_in(dir)
+}
+
+/// Writes `bytes` to a temporary file beside `path` and renames it into place, so a failed
+/// run never leaves half a file (charts, tables, baked sources).
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    let mut file = temp_beside(path)?;
+    file.write_all(bytes)?;
+    file.persist(path).map_err(|e| e.error)?;
+    Ok(())
 }
 
 /// Reads a binary PPM (`P6`, maxval 255) into (width, height, pixel bytes); for tests and

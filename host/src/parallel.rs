@@ -6,21 +6,6 @@
 //! [rayon], each row on whichever thread is free, then hands the band's rows to the sink top
 //! to bottom: the picture is the same bytes for any number of threads, and memory is one
 //! band of rows, not the whole picture.
-//!
-//! ```
-//! use cardray::{MinrayVariant, RenderSettings, Renderer, Scene, Sphere, Vec3};
-//! use cardray_host::parallel::{Threads, render_pixels};
-//!
-//! static SPHERES: [Sphere<f64>; 1] =
-//!     [Sphere::from_minray([0., 6., 0., 1., 1., 1., 1., 1., 0., 0., 0., 1.])];
-//! static SCENE: Scene<'static, f64> = Scene::new(&SPHERES, Vec3::new(0.1, 0.1, 0.1), 25.0);
-//! let renderer = Renderer::new(&SCENE, &RenderSettings::square::<f64>(9, 2, MinrayVariant::Card))?;
-//! let (one, _) = render_pixels(&renderer, Threads::Count(1));
-//! let (three, stats) = render_pixels(&renderer, Threads::Count(3));
-//! assert_eq!(one, three);
-//! assert_eq!(stats.samples, 81);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
 
 use std::fmt;
 
@@ -105,6 +90,23 @@ where
 }
 
 /// Renders the whole picture into memory: `width * height` pixels, row by row.
+///
+/// ```
+/// use cardray::{Vec3, minray};
+/// use cardray_host::parallel::{Threads, render_pixels};
+///
+/// static SPHERES: [minray::Sphere<f64>; 1] =
+///     [minray::Sphere::from_minray([0., 6., 0., 1., 1., 1., 1., 1., 0., 0., 0., 1.])];
+/// static SCENE: minray::Scene<'static, f64> =
+///     minray::Scene::new(&SPHERES, Vec3::new(0.1, 0.1, 0.1), 25.0);
+/// let settings = minray::Settings::square::<f64>(9, 2, minray::Variant::Card);
+/// let renderer = minray::Renderer::new(&SCENE, &settings)?;
+/// let (one, _) = render_pixels(&renderer, Threads::Count(1));
+/// let (three, stats) = render_pixels(&renderer, Threads::Count(3));
+/// assert_eq!(one, three);
+/// assert_eq!(stats.samples, 81);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn render_pixels<P: PixelRenderer + Sync + ?Sized>(
     source: &P,
     threads: Threads,

@@ -1,15 +1,16 @@
 //! `cardray render` for lecture scenes (`model = "phong"`): settings from the file and the
 //! command line, a [`whitted::Renderer`] in the chosen number format, rows on every core.
 
-use std::path::Path;
 use std::time::Instant;
 
-use cardray::{Real, RenderError, RenderStats, SceneError, whitted};
-use cardray_host::output::{AtomicPicture, PictureFormat};
-use cardray_host::parallel::{self, Threads};
+use cardray::whitted;
+use cardray_host::bake::SamplingChoice;
+use cardray_host::formats;
+use cardray_host::output::PictureFormat;
+use cardray_host::render::Job;
 use cardray_host::scene_file::{DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, WorldFile};
 
-use super::{MathArg, RealArg, RenderArgs, SamplingArg, with_real};
+use super::RenderArgs;
 
 /// Renders a lecture scene as `args` ask.
 pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> {
@@ -27,19 +28,11 @@ pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> 
     }
     let format = PictureFormat::from_path(&args.output, args.ascii).map_err(|e| e.to_string())?;
     let settings = settings(args, file)?;
-    let threads = args
-        .threads
-        .map_or(Threads::AllCores, |n| Threads::Count(n as usize));
-    let job = Job {
-        file,
-        output: &args.output,
-        format,
-        settings,
-        threads,
-    };
+    let threads = super::threads(args);
     let started = Instant::now();
-    let (stats, real) = with_real!(args.real, args.math, run_world(&job));
-    let stats = stats?;
+    let job = Job::World { file, settings };
+    let (stats, _) = job.to_file((args.real, args.math), &args.output, format, threads)?;
+    let real = formats::describe(args.real, args.math);
     if !args.quiet {
         let per_pixel = stats.samples as f64 / stats.pixels.max(1) as f64;
         eprintln!(
@@ -96,18 +89,8 @@ fn settings(args: &RenderArgs, file: &WorldFile) -> Result<whitted::Settings, St
 
 /// The file's sampling with `--sampling`, `--samples` and `--threshold` applied.
 fn sampling(args: &RenderArgs, file: whitted::Sampling) -> Result<whitted::Sampling, String> {
-    let kind = args.sampling.unwrap_or(match file {
-        whitted::Sampling::Centre => SamplingArg::Centre,
-        whitted::Sampling::Regular { .. } => SamplingArg::Regular,
-        whitted::Sampling::Jittered { .. } => SamplingArg::Jittered,
-        whitted::Sampling::Adaptive { .. } => SamplingArg::Adaptive,
-    });
-    let name = match kind {
-        SamplingArg::Centre => "centre",
-        SamplingArg::Regular => "regular",
-        SamplingArg::Jittered => "jittered",
-        SamplingArg::Adaptive => "adaptive",
-    };
+    let kind = args.sampling.unwrap_or(SamplingChoice::of(file));
+    let name = kind.name();
     let hint = if args.sampling.is_some() {
         String::new()
     } else {
@@ -123,7 +106,7 @@ fn sampling(args: &RenderArgs, file: whitted::Sampling) -> Result<whitted::Sampl
         _ => None,
     };
     Ok(match kind {
-        SamplingArg::Centre => {
+        SamplingChoice::Centre => {
             if args.samples.is_some() {
                 return refuse("--samples", "regular and jittered");
             }
@@ -132,18 +115,18 @@ fn sampling(args: &RenderArgs, file: whitted::Sampling) -> Result<whitted::Sampl
             }
             whitted::Sampling::Centre
         }
-        SamplingArg::Regular | SamplingArg::Jittered => {
+        SamplingChoice::Regular | SamplingChoice::Jittered => {
             if args.threshold.is_some() {
                 return refuse("--threshold", "adaptive");
             }
             let n = args.samples.or(file_n).unwrap_or(DEFAULT_SAMPLES);
-            if kind == SamplingArg::Regular {
+            if kind == SamplingChoice::Regular {
                 whitted::Sampling::Regular { n }
             } else {
                 whitted::Sampling::Jittered { n }
             }
         }
-        SamplingArg::Adaptive => {
+        SamplingChoice::Adaptive => {
             if args.samples.is_some() {
                 return refuse("--samples", "regular and jittered");
             }
@@ -172,54 +155,5 @@ fn describe_sampling(s: whitted::Sampling) -> String {
             threshold,
             max_depth,
         } => format!("adaptive, threshold {threshold}, at most {max_depth} splits"),
-    }
-}
-
-/// One render of a lecture scene, independent of the number format.
-struct Job<'a> {
-    file: &'a WorldFile,
-    output: &'a Path,
-    format: PictureFormat,
-    settings: whitted::Settings,
-    threads: Threads,
-}
-
-fn run_world<R: Real + Sync>(job: &Job<'_>) -> Result<RenderStats, String> {
-    job.run::<R>()
-}
-
-impl Job<'_> {
-    fn run<R: Real + Sync>(&self) -> Result<RenderStats, String> {
-        let data = self.file.data::<R>();
-        data.with_world(|world| {
-            let renderer =
-                whitted::Renderer::new(world, &self.settings).map_err(|e| self.describe(&e))?;
-            let s = &self.settings;
-            let mut picture = AtomicPicture::create(self.output, self.format, s.width, s.height)
-                .map_err(|e| e.to_string())?;
-            let stats =
-                parallel::render(&renderer, self.threads, picture.sink()).map_err(|e| match e {
-                    RenderError::Scene(e) => self.describe(&e),
-                    RenderError::Sink { row, error } => format!(
-                        "{}: writing failed at row {row}: {error}",
-                        self.output.display()
-                    ),
-                })?;
-            picture.commit().map_err(|e| e.to_string())?;
-            Ok(stats)
-        })
-    }
-
-    /// Names the file and line for scene errors. The file was checked with its own
-    /// settings when it was read, so size, depth and sampling errors are the command line's.
-    fn describe(&self, error: &SceneError) -> String {
-        match error {
-            SceneError::EmptyPicture { .. }
-            | SceneError::PictureTooLarge { .. }
-            | SceneError::DepthTooLarge { .. }
-            | SceneError::Sampling(_)
-            | SceneError::RowBufferTooShort { .. } => format!("settings: {error}"),
-            _ => self.file.locate(error).to_string(),
-        }
     }
 }

@@ -1,0 +1,194 @@
+//! The chart's table: one CSV line per configuration.
+
+use std::fmt::Write as _;
+
+use cardray::minray;
+
+use super::{Row, sampling_name};
+
+/// The CSV's columns, in order.
+pub const CSV_COLUMNS: [&str; 22] = [
+    "scene",
+    "label",
+    "reference",
+    "real",
+    "maths",
+    "sampling",
+    "rays_per_pixel",
+    "depth",
+    "variant",
+    "width",
+    "height",
+    "psnr_db",
+    "mean_abs_error",
+    "max_abs_error",
+    "share_off_by_more_than_2",
+    "host_ns_per_pixel",
+    "m0_instructions_per_pixel",
+    "m4f_instructions_per_pixel",
+    "pareto_host",
+    "pareto_m0",
+    "pareto_m4f",
+    "note",
+];
+
+/// The CSV: a header line of [`CSV_COLUMNS`] and one line per row. Missing figures are
+/// empty fields; an infinite PSNR (identical pictures) is `inf`.
+pub fn csv(scene: &str, variant: Option<minray::Variant>, repeats: u32, rows: &[Row]) -> String {
+    let mut out = CSV_COLUMNS.join(",");
+    out.push('\n');
+    let opt =
+        |v: Option<f64>, digits: usize| v.map_or_else(String::new, |v| format!("{v:.digits$}"));
+    for r in rows {
+        let c = &r.config;
+        let e = r.error;
+        let psnr = e.map_or_else(String::new, |e| {
+            if e.psnr_db.is_infinite() {
+                "inf".to_owned()
+            } else {
+                format!("{:.2}", e.psnr_db)
+            }
+        });
+        let mut note = r.note.clone();
+        if r.cost[0].is_some() {
+            if !note.is_empty() {
+                note.push_str("; ");
+            }
+            let _ = write!(note, "host cost: median of {repeats}");
+        }
+        let fields = [
+            quote(scene),
+            quote(&c.label(variant.is_some())),
+            c.reference.to_string(),
+            c.format.name().to_owned(),
+            c.maths.name().to_owned(),
+            sampling_name(c.sampling),
+            if r.rays_per_pixel > 0.0 {
+                format!("{:.2}", r.rays_per_pixel)
+            } else {
+                String::new()
+            },
+            c.depth.to_string(),
+            variant.map_or_else(String::new, |v| v.name().to_owned()),
+            r.width.to_string(),
+            r.height.to_string(),
+            psnr,
+            e.map_or_else(String::new, |e| format!("{:.5}", e.mean_abs)),
+            e.map_or_else(String::new, |e| e.max_abs.to_string()),
+            e.map_or_else(String::new, |e| {
+                format!("{:.6}", e.share_off_by_more_than_2)
+            }),
+            opt(r.cost[0], 1),
+            opt(r.cost[1], 1),
+            opt(r.cost[2], 1),
+            r.pareto[0].to_string(),
+            r.pareto[1].to_string(),
+            r.pareto[2].to_string(),
+            quote(&note),
+        ];
+        out.push_str(&fields.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::chart::{Config, ImageError};
+    use crate::formats::{Format, Maths};
+    use cardray::{Rgb8, whitted};
+
+    #[test]
+    fn identical_pictures_are_inf_db_in_the_csv() {
+        let a = vec![Rgb8::new(1, 2, 3), Rgb8::new(200, 100, 0)];
+        let e = ImageError::of(&a, &a);
+        // And the CSV says `inf`, not `NaN` or a huge number.
+        let row = Row {
+            config: Config {
+                format: Format::F64,
+                maths: Maths::Exact,
+                depth: 3,
+                sampling: whitted::Sampling::Centre,
+                reference: true,
+            },
+            width: 2,
+            height: 1,
+            rays_per_pixel: 1.0,
+            error: Some(e),
+            cost: [Some(10.0), None, None],
+            pareto: [true, false, false],
+            note: String::new(),
+        };
+        let text = csv("s.h", Some(minray::Variant::Listing), 3, &[row]);
+        let line = text.lines().nth(1).unwrap();
+        assert!(line.contains(",inf,"), "{line}");
+    }
+
+    #[test]
+    fn csv_has_the_documented_columns_in_every_line() {
+        let text = csv(
+            "minray.h",
+            Some(minray::Variant::Card),
+            5,
+            &[Row {
+                config: Config {
+                    format: Format::Q16_16,
+                    maths: Maths::Fast,
+                    depth: 2,
+                    sampling: whitted::Sampling::Centre,
+                    reference: false,
+                },
+                width: 8,
+                height: 8,
+                rays_per_pixel: 0.0,
+                error: None,
+                cost: [None; 3],
+                pareto: [false; 3],
+                note: "skipped: sphere 4: distances up to 181 fit Q16.16, \"too far\"".to_owned(),
+            }],
+        );
+        let mut lines = text.lines();
+        assert_eq!(lines.next().unwrap(), CSV_COLUMNS.join(","));
+        let line = lines.next().unwrap();
+        assert!(
+            line.starts_with("minray.h,Q16 fast d2,false,Q16.16,fast,1,,2,card,8,8,,,,,,,,"),
+            "{line}"
+        );
+        // The note is quoted (it holds a comma and quotes): split respecting quotes.
+        let fields = split_csv(line);
+        assert_eq!(fields.len(), CSV_COLUMNS.len(), "{fields:?}");
+        assert_eq!(
+            fields[CSV_COLUMNS.len() - 1],
+            "skipped: sphere 4: distances up to 181 fit Q16.16, \"too far\""
+        );
+        assert!(lines.next().is_none());
+    }
+
+    fn split_csv(line: &str) -> Vec<String> {
+        let (mut fields, mut field, mut quoted) = (Vec::new(), String::new(), false);
+        let mut chars = line.chars().peekable();
+        while let Some(ch) = chars.next() {
+            match ch {
+                '"' if quoted && chars.peek() == Some(&'"') => {
+                    field.push('"');
+                    chars.next();
+                }
+                '"' => quoted = !quoted,
+                ',' if !quoted => fields.push(std::mem::take(&mut field)),
+                _ => field.push(ch),
+            }
+        }
+        fields.push(field);
+        fields
+    }
+}

@@ -1,0 +1,179 @@
+//! One render of a loaded scene of either renderer, in a number format chosen at run time.
+//!
+//! A [`Job`] is a scene file and the settings to render it with. [`Job::with_renderer`]
+//! converts the scene to the format, checks it as the core's renderers do and hands the
+//! renderer to a closure: `cardray render` writes its rows to a picture file
+//! ([`Job::to_file`]), `cardray analyze` keeps them in memory and `cardray chart` times them.
+
+use std::marker::PhantomData;
+use std::path::Path;
+
+use cardray::{PixelRenderer, RenderError, RenderStats, SceneError, Vec3, minray, whitted};
+
+use crate::formats::{Format, HostReal, InFormat, Maths, with_format};
+use crate::output::{AtomicPicture, PictureFormat};
+use crate::parallel::{self, Threads};
+use crate::scene_file::{SceneFile, WorldFile};
+
+/// A renderer of either kind, in some number format.
+pub type AnyRenderer<'r> = &'r (dyn PixelRenderer + Sync);
+
+/// A scene and its settings, independent of the number format.
+#[derive(Clone, Copy, Debug)]
+pub enum Job<'a> {
+    /// A minray scene.
+    Minray {
+        /// The scene.
+        file: &'a SceneFile,
+        /// Picture size, depth and constant set; the hit strategy is filled in per format.
+        settings: MinraySettings,
+    },
+    /// A lecture scene.
+    World {
+        /// The scene.
+        file: &'a WorldFile,
+        /// Picture size, depth, sampling and seed.
+        settings: whitted::Settings,
+    },
+}
+
+/// [`minray::Settings`] with the hit strategy left to the number format when `None`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MinraySettings {
+    /// Picture width in pixels.
+    pub width: u32,
+    /// Picture height in pixels.
+    pub height: u32,
+    /// Recursion depth.
+    pub depth: u32,
+    /// minray's constant set.
+    pub variant: minray::Variant,
+    /// Hit-test arithmetic; `None`: [`minray::HitStrategy::default_for`] the format.
+    pub hit_strategy: Option<minray::HitStrategy>,
+}
+
+impl MinraySettings {
+    /// The core's settings for number type `R`.
+    pub fn for_real<R: cardray::Real>(&self) -> minray::Settings {
+        minray::Settings {
+            width: self.width,
+            height: self.height,
+            depth: self.depth,
+            variant: self.variant,
+            hit_strategy: self
+                .hit_strategy
+                .unwrap_or(minray::HitStrategy::default_for::<R>()),
+        }
+    }
+}
+
+impl Job<'_> {
+    /// Builds the renderer in `format` and `maths` and calls `then` with it and, for minray
+    /// scenes, the hit strategy it uses. `Err` is the core's refusal of the scene or
+    /// settings (a format that cannot hold the scene's range, say).
+    pub fn with_renderer<T>(
+        &self,
+        format: Format,
+        maths: Maths,
+        then: impl FnOnce(AnyRenderer<'_>, Option<minray::HitStrategy>) -> T,
+    ) -> Result<T, SceneError> {
+        with_format(
+            format,
+            maths,
+            Build {
+                job: self,
+                then,
+                out: PhantomData,
+            },
+        )
+    }
+
+    /// Renders into the picture file `path` on `threads`, atomically: the file appears
+    /// only when complete. The error names the file and line, or the setting, or the write.
+    pub fn to_file(
+        &self,
+        (format, maths): (Format, Maths),
+        path: &Path,
+        picture: PictureFormat,
+        threads: Threads,
+    ) -> Result<(RenderStats, Option<minray::HitStrategy>), String> {
+        let (width, height) = self.size();
+        self.with_renderer(format, maths, |renderer, strategy| {
+            let mut file =
+                AtomicPicture::create(path, picture, width, height).map_err(|e| e.to_string())?;
+            let stats = parallel::render(renderer, threads, file.sink()).map_err(|e| match e {
+                RenderError::Scene(e) => self.describe(&e),
+                RenderError::Sink { row, error } => {
+                    format!("{}: writing failed at row {row}: {error}", path.display())
+                }
+            })?;
+            file.commit().map_err(|e| e.to_string())?;
+            Ok((stats, strategy))
+        })
+        .map_err(|e| self.describe(&e))?
+    }
+
+    /// The picture size.
+    pub fn size(&self) -> (u32, u32) {
+        match self {
+            Self::Minray { settings, .. } => (settings.width, settings.height),
+            Self::World { settings, .. } => (settings.width, settings.height),
+        }
+    }
+
+    /// Names the file and line for scene errors. The file was checked with its own
+    /// settings when it was read, so size, depth and sampling errors are the command line's.
+    pub fn describe(&self, error: &SceneError) -> String {
+        match error {
+            SceneError::EmptyPicture { .. }
+            | SceneError::PictureTooLarge { .. }
+            | SceneError::DepthTooLarge { .. }
+            | SceneError::Sampling(_)
+            | SceneError::RowBufferTooShort { .. } => format!("settings: {error}"),
+            _ => match self {
+                Self::Minray { file, .. } => file.locate(error).to_string(),
+                Self::World { file, .. } => file.locate(error).to_string(),
+            },
+        }
+    }
+
+    /// Why the scene was refused, without the file's name (a row of a chart or report).
+    pub fn reason(&self, error: &SceneError) -> String {
+        match self {
+            Self::Minray { .. } => error.to_string(),
+            Self::World { file, .. } => file.locate(error).message,
+        }
+    }
+}
+
+/// [`Job::with_renderer`] in a number format.
+struct Build<'j, 'a, F, T> {
+    job: &'j Job<'a>,
+    then: F,
+    out: PhantomData<fn() -> T>,
+}
+
+impl<F, T> InFormat for Build<'_, '_, F, T>
+where
+    F: FnOnce(AnyRenderer<'_>, Option<minray::HitStrategy>) -> T,
+{
+    type Output = Result<T, SceneError>;
+
+    fn call<R: HostReal>(self) -> Self::Output {
+        match *self.job {
+            Job::Minray { file, settings } => {
+                let spheres: Vec<minray::Sphere<R>> =
+                    file.spheres.iter().map(minray::Sphere::from_f64).collect();
+                let scene =
+                    minray::Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
+                let settings = settings.for_real::<R>();
+                let renderer = minray::Renderer::new(&scene, &settings)?;
+                Ok((self.then)(&renderer, Some(settings.hit_strategy)))
+            }
+            Job::World { file, settings } => file.data::<R>().with_world(|world| {
+                let renderer = whitted::Renderer::new(world, &settings)?;
+                Ok((self.then)(&renderer, None))
+            }),
+        }
+    }
+}
