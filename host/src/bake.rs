@@ -14,7 +14,7 @@ use std::path::Path;
 use cardray::{Vec3, minray};
 
 use crate::formats::{Format, HostReal, InFormat, Maths, with_format};
-use crate::scene_file::{AnyScene, SceneFile, SceneFileError};
+use crate::scene_file::{AnyScene, SceneFile, SceneFileError, WorldFile};
 
 #[path = "bake_world.rs"]
 pub mod world;
@@ -177,7 +177,7 @@ pub fn bake_scene(scene: &AnyScene, choices: &BakeChoices) -> Result<String, Str
 /// # Ok::<(), cardray_host::scene_file::SceneFileError>(())
 /// ```
 pub fn bake(file: &SceneFile, options: &BakeOptions) -> Result<String, SceneFileError> {
-    with_format(options.real, options.math, MinrayJob { file, options })
+    with_format(options.real, options.math, BakeJob::Minray(file, options))
 }
 
 /// Reads the scene at `scene`, bakes it with `choices`, and writes the source to `output`.
@@ -199,19 +199,61 @@ pub(crate) fn vec_literal<R: HostReal>(v: Vec3<R>) -> String {
     )
 }
 
-/// The `--real ... --math ...` arguments that regenerate a file.
-pub(crate) fn format_arguments(real: Format, math: Maths) -> String {
-    match math {
-        Maths::Exact => format!("--real {}", real.arg()),
-        Maths::Fast => format!("--real {} --math fast", real.arg()),
-    }
+/// What the first lines of a baked file say: the scene, how to regenerate the file, the
+/// number format, the picture size and the depth.
+pub(crate) struct Head<'a> {
+    /// The scene file.
+    pub(crate) path: &'a Path,
+    /// `minray::Scene` or `Scene`.
+    pub(crate) title: &'a str,
+    /// `minray` or `lecture renderer, phong`.
+    pub(crate) renderer: &'a str,
+    /// The number format and maths.
+    pub(crate) real: (Format, Maths),
+    /// Width, height and depth.
+    pub(crate) size: (u32, u32, u32),
+    /// The doc comment of `DEPTH`.
+    pub(crate) depth_doc: &'a str,
+    /// The rest of the description (`listing constants`).
+    pub(crate) details: String,
+    /// The rest of the command line (` --minray-variant listing`).
+    pub(crate) arguments: String,
 }
 
-/// The lines every baked file starts with, and the number format's type.
-pub(crate) fn write_preamble<R: HostReal>(s: &mut String, what: &str, regenerate: &str) {
+/// Writes the lines every baked file starts with: the header, the scene in words and the
+/// command that regenerates the file, `BakedReal`, `WIDTH`, `HEIGHT` and `DEPTH`.
+pub(crate) fn write_head<R: HostReal>(s: &mut String, head: &Head<'_>) {
+    let path = head.path;
+    let name = path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let (width, height, depth) = head.size;
+    let size = if width == height {
+        format!(" --size {width}")
+    } else {
+        String::new()
+    };
+    let (real, math) = head.real;
+    let real = match math {
+        Maths::Exact => format!("--real {}", real.arg()),
+        Maths::Fast => format!("--real {} --math fast", real.arg()),
+    };
     let _ = writeln!(s, "{HEADER_LINE}");
-    let _ = writeln!(s, "// {what}");
-    let _ = writeln!(s, "// Regenerate: {regenerate}");
+    let _ = writeln!(
+        s,
+        "// {} {name} ({}) in {}, {width}x{height} pixels, depth {depth}, {}.",
+        head.title,
+        head.renderer,
+        R::NAME,
+        head.details
+    );
+    let _ = writeln!(
+        s,
+        "// Regenerate: cardray bake {} -o OUT.rs {real}{size} --depth {depth}{}",
+        path.display(),
+        head.arguments
+    );
     let _ = writeln!(s);
     let _ = writeln!(
         s,
@@ -219,6 +261,12 @@ pub(crate) fn write_preamble<R: HostReal>(s: &mut String, what: &str, regenerate
         R::NAME
     );
     let _ = writeln!(s, "pub type BakedReal = {};", R::rust_type());
+    let _ = writeln!(s, "/// Picture width in pixels.");
+    let _ = writeln!(s, "pub const WIDTH: u32 = {width};");
+    let _ = writeln!(s, "/// Picture height in pixels.");
+    let _ = writeln!(s, "pub const HEIGHT: u32 = {height};");
+    let _ = writeln!(s, "/// {}", head.depth_doc);
+    let _ = writeln!(s, "pub const DEPTH: u32 = {depth};");
 }
 
 /// Writes a `static` array: its doc comment (`doc`, a line of `///` per line), the `allow`
@@ -283,15 +331,19 @@ pub(crate) fn write_report(s: &mut String, pairs: &[(&str, String)]) {
     );
 }
 
-struct MinrayJob<'a> {
-    file: &'a SceneFile,
-    options: &'a BakeOptions,
+/// A scene to bake, in the number format [`with_format`] chooses.
+enum BakeJob<'a> {
+    Minray(&'a SceneFile, &'a BakeOptions),
+    World(&'a WorldFile, &'a WorldBakeOptions),
 }
 
-impl InFormat for MinrayJob<'_> {
+impl InFormat for BakeJob<'_> {
     type Output = Result<String, SceneFileError>;
     fn call<R: HostReal>(self) -> Self::Output {
-        bake_as::<R>(self.file, self.options)
+        match self {
+            Self::Minray(file, options) => bake_as::<R>(file, options),
+            Self::World(file, options) => world::world_as::<R>(file, options),
+        }
     }
 }
 
@@ -315,45 +367,25 @@ fn bake_as<R: HostReal>(file: &SceneFile, options: &BakeOptions) -> Result<Strin
         .map_err(|e| file.locate(&e))?
         .focal_length();
 
-    let name = file.path.file_name().map_or_else(
-        || file.path.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
     let variant = match options.variant {
         minray::Variant::Card => "Card",
         minray::Variant::Listing => "Listing",
     };
-    let size = if options.width == options.height {
-        format!(" --size {}", options.width)
-    } else {
-        String::new()
-    };
     let mut s = String::new();
     // `write!` into a String cannot fail; the results are ignored for brevity.
-    write_preamble::<R>(
+    write_head::<R>(
         &mut s,
-        &format!(
-            "minray::Scene {name} (minray) in {}, {}x{} pixels, depth {}, {} constants.",
-            R::NAME,
-            options.width,
-            options.height,
-            options.depth,
-            options.variant.name()
-        ),
-        &format!(
-            "cardray bake {} -o OUT.rs {}{size} --depth {} --minray-variant {}",
-            file.path.display(),
-            format_arguments(options.real, options.math),
-            options.depth,
-            options.variant.name()
-        ),
+        &Head {
+            path: &file.path,
+            title: "minray::Scene",
+            renderer: "minray",
+            real: (options.real, options.math),
+            size: (options.width, options.height, options.depth),
+            depth_doc: "Recursion depth (minray's `DEPTH`).",
+            details: format!("{} constants", options.variant.name()),
+            arguments: format!(" --minray-variant {}", options.variant.name()),
+        },
     );
-    let _ = writeln!(s, "/// Picture width in pixels.");
-    let _ = writeln!(s, "pub const WIDTH: u32 = {};", options.width);
-    let _ = writeln!(s, "/// Picture height in pixels.");
-    let _ = writeln!(s, "pub const HEIGHT: u32 = {};", options.height);
-    let _ = writeln!(s, "/// Recursion depth (minray's `DEPTH`).");
-    let _ = writeln!(s, "pub const DEPTH: u32 = {};", options.depth);
     let _ = writeln!(s, "/// minray's constant set.");
     let _ = writeln!(
         s,
@@ -445,6 +477,12 @@ mod tests {
         parse_minray_header(Path::new("examples/scenes/minray.h"), MINRAY_H).unwrap()
     }
 
+    /// `options` baked in `f32` and in `f64`.
+    fn bake_f32_and_f64(file: &SceneFile, options: BakeOptions) -> (String, String) {
+        let with = |real| bake(file, &BakeOptions { real, ..options }).unwrap();
+        (with(Format::F32), with(Format::F64))
+    }
+
     /// The numbers of every `from_minray([...])` line, parsed back.
     fn baked_rows(source: &str) -> Vec<Vec<String>> {
         source
@@ -509,15 +547,7 @@ mod tests {
                 height: size,
                 ..BakeOptions::from_file(&file)
             };
-            let f32_source = bake(&file, &options).unwrap();
-            let f64_source = bake(
-                &file,
-                &BakeOptions {
-                    real: Format::F64,
-                    ..options
-                },
-            )
-            .unwrap();
+            let (f32_source, f64_source) = bake_f32_and_f64(&file, options);
             let focal = |source: &str| -> String {
                 let line = source
                     .lines()
@@ -553,15 +583,7 @@ mod tests {
                     3.14159265358979, 1.00000005960464477539, 0.2, 0.0, 1e-3, 1.7 };\n";
         let file = parse_minray_header(Path::new("odd.h"), text).unwrap();
         let options = BakeOptions::from_file(&file);
-        let f32_source = bake(&file, &options).unwrap();
-        let f64_source = bake(
-            &file,
-            &BakeOptions {
-                real: Format::F64,
-                ..options
-            },
-        )
-        .unwrap();
+        let (f32_source, f64_source) = bake_f32_and_f64(&file, options);
         let want64 = file.spheres[0].to_minray();
         let want32 = minray::Sphere::<f32>::from_f64(&file.spheres[0]).to_minray();
         let row64 = &baked_rows(&f64_source)[0];

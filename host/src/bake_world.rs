@@ -11,10 +11,10 @@ use cardray::shapes::{Extent, FillRule};
 use cardray::{MAX_DEPTH, Vec3, geom, whitted};
 
 use super::{
-    ALLOW_FLOAT_LITERALS as ALLOW, BakeChoices, format_arguments, vec_literal, write_preamble,
+    ALLOW_FLOAT_LITERALS as ALLOW, BakeChoices, BakeJob, Head, vec_literal, write_head,
     write_renderer, write_report, write_static_array,
 };
-use crate::formats::{Format, HostReal, InFormat, Maths, with_format};
+use crate::formats::{Format, HostReal, Maths, with_format};
 use crate::scene_file::{
     DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, ObjectSpec, SceneFileError, ShapeSpec,
     WorldFile,
@@ -169,22 +169,11 @@ pub fn bake_world(file: &WorldFile, options: &WorldBakeOptions) -> Result<String
             max: MAX_DEPTH,
         }));
     }
-    with_format(options.real, options.math, WorldJob { file, options })
+    with_format(options.real, options.math, BakeJob::World(file, options))
 }
 
-struct WorldJob<'a> {
-    file: &'a WorldFile,
-    options: &'a WorldBakeOptions,
-}
-
-impl InFormat for WorldJob<'_> {
-    type Output = Result<String, SceneFileError>;
-    fn call<R: HostReal>(self) -> Self::Output {
-        world_as::<R>(self.file, self.options)
-    }
-}
-
-fn world_as<R: HostReal>(
+/// The lecture scene of `file` in `R`.
+pub(super) fn world_as<R: HostReal>(
     file: &WorldFile,
     options: &WorldBakeOptions,
 ) -> Result<String, SceneFileError> {
@@ -193,15 +182,6 @@ fn world_as<R: HostReal>(
     data.with_world(|world| whitted::Renderer::new(world, &settings).map(|_| ()))
         .map_err(|e| file.locate(&e))?;
 
-    let name = file.path.file_name().map_or_else(
-        || file.path.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
-    let size = if settings.width == settings.height {
-        format!(" --size {}", settings.width)
-    } else {
-        String::new()
-    };
     let sampling_args = match settings.sampling {
         whitted::Sampling::Centre => " --sampling centre".to_owned(),
         whitted::Sampling::Regular { n } => format!(" --sampling regular --samples {n}"),
@@ -209,34 +189,23 @@ fn world_as<R: HostReal>(
         whitted::Sampling::Adaptive { .. } => " --sampling adaptive".to_owned(),
     };
     let mut s = String::new();
-    write_preamble::<R>(
+    write_head::<R>(
         &mut s,
-        &format!(
-            "Scene {name} (lecture renderer, phong) in {}, {}x{} pixels, depth {}, {}, seed {}.",
-            R::NAME,
-            settings.width,
-            settings.height,
-            settings.depth,
-            sampling_words(settings.sampling),
-            settings.seed
-        ),
-        &format!(
-            "cardray bake {} -o OUT.rs {}{size} --depth {}{sampling_args} --seed {}",
-            file.path.display(),
-            format_arguments(options.real, options.math),
-            settings.depth,
-            settings.seed
-        ),
+        &Head {
+            path: &file.path,
+            title: "Scene",
+            renderer: "lecture renderer, phong",
+            real: (options.real, options.math),
+            size: (settings.width, settings.height, settings.depth),
+            depth_doc: "Recursion depth (1 is camera rays only, each more one more bounce).",
+            details: format!(
+                "{}, seed {}",
+                sampling_words(settings.sampling),
+                settings.seed
+            ),
+            arguments: format!("{sampling_args} --seed {}", settings.seed),
+        },
     );
-    let _ = writeln!(s, "/// Picture width in pixels.");
-    let _ = writeln!(s, "pub const WIDTH: u32 = {};", settings.width);
-    let _ = writeln!(s, "/// Picture height in pixels.");
-    let _ = writeln!(s, "pub const HEIGHT: u32 = {};", settings.height);
-    let _ = writeln!(
-        s,
-        "/// Recursion depth (1 is camera rays only, each more one more bounce)."
-    );
-    let _ = writeln!(s, "pub const DEPTH: u32 = {};", settings.depth);
     let sampling = match settings.sampling {
         whitted::Sampling::Centre => "cardray::whitted::Sampling::Centre".to_owned(),
         whitted::Sampling::Regular { n } => {
