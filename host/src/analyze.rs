@@ -15,14 +15,14 @@ use std::path::{Path, PathBuf};
 
 use cardray::output::Difference;
 use cardray::shapes::FillRule;
-use cardray::{Rgb8, minray, whitted};
+use cardray::{Rgb8, whitted};
 use clap::Args;
 
 use crate::chart::{ChartScene, Config, ImageError, measure};
 use crate::formats::{Format, Maths};
 use crate::parallel::{self, Threads};
 use crate::qemu;
-use crate::scene_file::{self, AnyScene, SceneFile, ShapeSpec, WorldFile};
+use crate::scene_file::{self, SceneFile, ShapeSpec, WorldFile};
 use crate::shape_kinds::SHAPE_KINDS;
 
 /// `cardray analyze SCENE [--max-error E]`.
@@ -731,23 +731,14 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), String> {
         ));
     }
     let any = scene_file::load_any(&args.scene).map_err(|e| e.to_string())?;
-    let (req, scene) = match &any {
-        AnyScene::Minray(file) => {
-            let variant = match args.minray_variant {
-                Some(crate::chart::VariantChoice::Card) => minray::Variant::Card,
-                Some(crate::chart::VariantChoice::Listing) => minray::Variant::Listing,
-                None => file.variant.unwrap_or_default(),
-            };
+    let scene = ChartScene::of(&any, args.minray_variant)?;
+    let req = match scene {
+        ChartScene::Minray(file, variant) => {
             let mut req = minray_requirements(file);
             req.features.insert(format!("{} constants", variant.name()));
-            (req, ChartScene::Minray(file, variant))
+            req
         }
-        AnyScene::World(file) => {
-            if args.minray_variant.is_some() {
-                return Err("--minray-variant applies to minray scenes only".to_owned());
-            }
-            (world_requirements(file), ChartScene::World(file))
-        }
+        ChartScene::World(file) => world_requirements(file),
     };
     if args.features_only {
         println!("{}", req.cargo_features().join(","));
@@ -767,6 +758,8 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene_file::AnyScene;
+    use cardray::minray;
 
     fn scenes() -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/scenes")

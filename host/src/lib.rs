@@ -1,4 +1,5 @@
-//! The host side of cardray: everything the `no_std` core leaves out.
+//! The host side of cardray: everything the `no_std` core leaves out, tied together by the
+//! `cardray` command (`src/main.rs`).
 //!
 //! - [`scene_file`] reads minray contest headers (`.h`) and cardray TOML scenes (`.toml`);
 //!   [`shape_kinds`] is the one table of the lecture renderer's primitives.
@@ -9,8 +10,6 @@
 //! - [`analyze`] reports what a scene needs and what firmware can drop (`cardray analyze`).
 //! - [`chart`] measures speed against accuracy per number format and maths (`cardray chart`),
 //!   on the host and with [`qemu`] on emulated boards.
-//!
-//! The `cardray` command (`src/main.rs`) ties them together.
 
 pub mod analyze;
 pub mod bake;

@@ -143,6 +143,15 @@ enum VariantArg {
     Listing,
 }
 
+impl VariantArg {
+    const fn variant(self) -> minray::Variant {
+        match self {
+            Self::Card => minray::Variant::Card,
+            Self::Listing => minray::Variant::Listing,
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum StrategyArg {
     Original,
@@ -168,10 +177,7 @@ fn bake_command(args: &BakeArgs) -> Result<(), String> {
         size: args.size,
         height: None,
         depth: args.depth,
-        variant: args.minray_variant.map(|v| match v {
-            VariantArg::Card => minray::Variant::Card,
-            VariantArg::Listing => minray::Variant::Listing,
-        }),
+        variant: args.minray_variant.map(VariantArg::variant),
         sampling: args.sampling,
         samples: args.samples,
         seed: args.seed,
@@ -202,11 +208,9 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
         (None, Some(w), Some(h)) => (w, h),
         _ => (file.width, file.height),
     };
-    let variant = match args.minray_variant {
-        Some(VariantArg::Card) => minray::Variant::Card,
-        Some(VariantArg::Listing) => minray::Variant::Listing,
-        None => file.variant.unwrap_or_default(),
-    };
+    let variant = args
+        .minray_variant
+        .map_or(file.variant.unwrap_or_default(), VariantArg::variant);
     let strategy = args.hit_strategy.map(|s| match s {
         StrategyArg::Original => minray::HitStrategy::Original,
         StrategyArg::Robust => minray::HitStrategy::Robust,

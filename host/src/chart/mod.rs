@@ -79,7 +79,26 @@ pub enum ChartScene<'a> {
     World(&'a WorldFile),
 }
 
-impl ChartScene<'_> {
+impl<'a> ChartScene<'a> {
+    /// The loaded scene with `--minray-variant` (refused for a lecture scene; by default
+    /// the scene's choice, else listing).
+    pub fn of(scene: &'a AnyScene, variant: Option<VariantChoice>) -> Result<Self, String> {
+        match scene {
+            AnyScene::Minray(file) => Ok(Self::Minray(
+                file,
+                match variant {
+                    Some(VariantChoice::Card) => minray::Variant::Card,
+                    Some(VariantChoice::Listing) => minray::Variant::Listing,
+                    None => file.variant.unwrap_or_default(),
+                },
+            )),
+            AnyScene::World(file) => match variant {
+                Some(_) => Err("--minray-variant applies to minray scenes only".to_owned()),
+                None => Ok(Self::World(file)),
+            },
+        }
+    }
+
     /// The render of `config` at `(width, height)`.
     pub fn job(&self, config: &Config, (width, height): (u32, u32)) -> Job<'_> {
         match *self {
@@ -281,21 +300,10 @@ pub const REFERENCE_SAMPLES: u32 = 8;
 /// Runs `cardray chart`.
 pub fn run(args: &ChartArgs) -> Result<(), String> {
     let any = scene_file::load_any(&args.scene).map_err(|e| e.to_string())?;
-    let (scene, variant) = match &any {
-        AnyScene::Minray(file) => {
-            let variant = match args.minray_variant {
-                Some(VariantChoice::Card) => minray::Variant::Card,
-                Some(VariantChoice::Listing) => minray::Variant::Listing,
-                None => file.variant.unwrap_or_default(),
-            };
-            (ChartScene::Minray(file, variant), Some(variant))
-        }
-        AnyScene::World(file) => {
-            if args.minray_variant.is_some() {
-                return Err("--minray-variant applies to minray scenes only".to_owned());
-            }
-            (ChartScene::World(file), None)
-        }
+    let scene = ChartScene::of(&any, args.minray_variant)?;
+    let variant = match scene {
+        ChartScene::Minray(_, variant) => Some(variant),
+        ChartScene::World(_) => None,
     };
     let size = picture_size(scene, args.size);
     let say = |s: &str| {
