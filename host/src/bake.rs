@@ -290,12 +290,34 @@ pub(crate) fn write_static_array(
 }
 
 /// The lints that exact float literals (`3.14159...`, 17 digits) trip.
-pub(crate) const ALLOW_FLOAT_LITERALS: &str =
-    "#[allow(clippy::approx_constant, clippy::excessive_precision)]";
+const ALLOW_FLOAT_LITERALS: &str = "#[allow(clippy::approx_constant, clippy::excessive_precision)]";
 
-/// Writes `BakedRenderer` (a `renderer<'static, BakedReal>`) and `renderer()`, which calls
-/// `renderer::constructor`.
-pub(crate) fn write_renderer(s: &mut String, renderer: &str, constructor: &str) {
+/// What every baked file ends with: the scene's `static`, `BakedRenderer`, `renderer()`
+/// and `REPORT`.
+pub(crate) struct Tail<'a> {
+    /// The doc comment of the scene's `static`.
+    pub(crate) doc: &'a str,
+    /// The scene's `static`: `pub static SCENE: ... = ...;`.
+    pub(crate) scene: String,
+    /// The renderer type (`cardray::minray::Renderer`).
+    pub(crate) renderer: &'a str,
+    /// What `renderer()` calls on it (`new(&WORLD, &SETTINGS)`).
+    pub(crate) constructor: &'a str,
+    /// The settings in words, for the firmware's report (`key: value` lines).
+    pub(crate) report: &'a [(&'a str, String)],
+}
+
+/// Writes the [`Tail`].
+pub(crate) fn write_tail(s: &mut String, tail: &Tail<'_>) {
+    let Tail {
+        doc,
+        renderer,
+        constructor,
+        ..
+    } = *tail;
+    let _ = writeln!(s, "/// {doc}");
+    let _ = writeln!(s, "{ALLOW_FLOAT_LITERALS}");
+    let _ = writeln!(s, "{}", tail.scene);
     let name = constructor.split('(').next().unwrap_or(constructor);
     let _ = writeln!(s, "/// The renderer this scene is drawn with.");
     let _ = writeln!(
@@ -311,22 +333,19 @@ pub(crate) fn write_renderer(s: &mut String, renderer: &str, constructor: &str) 
         "pub fn renderer() -> Result<BakedRenderer, cardray::SceneError> {{\n    \
          {renderer}::{constructor}\n}}"
     );
-}
-
-/// Writes `REPORT`: the settings as `key: value` text for the firmware's report.
-pub(crate) fn write_report(s: &mut String, pairs: &[(&str, String)]) {
     let _ = writeln!(
         s,
         "/// The settings in words, for the firmware's report (`key: value` lines)."
     );
-    let items: Vec<String> = pairs
+    let items: Vec<String> = tail
+        .report
         .iter()
         .map(|(k, v)| format!("    ({k:?}, {v:?}),"))
         .collect();
     let _ = writeln!(
         s,
         "pub const REPORT: [(&str, &str); {}] = [\n{}\n];",
-        pairs.len(),
+        tail.report.len(),
         items.join("\n")
     );
 }
@@ -431,36 +450,30 @@ fn bake_as<R: HostReal>(file: &SceneFile, options: &BakeOptions) -> Result<Strin
         "cardray::minray::Sphere<BakedReal>",
         &rows,
     );
-    let _ = writeln!(
-        s,
-        "/// The scene: the spheres, the ambient colour and the angle of view."
-    );
-    let _ = writeln!(s, "{ALLOW_FLOAT_LITERALS}");
-    let _ = writeln!(
-        s,
-        "pub static SCENE: cardray::minray::Scene<'static, BakedReal> = cardray::minray::Scene::new(\n    \
-         &SPHERES,\n    {},\n    {},\n);",
-        vec_literal(ambient),
-        file.aov_degrees.literal()
-    );
-    write_renderer(
+    write_tail(
         &mut s,
-        "cardray::minray::Renderer",
-        "with_focal_length(&SCENE, &SETTINGS, FOCAL_LENGTH)",
-    );
-    write_report(
-        &mut s,
-        &[
-            ("renderer", "minray".to_owned()),
-            ("depth", options.depth.to_string()),
-            ("variant", options.variant.name().to_owned()),
-            (
-                "hit_strategy",
-                cardray::minray::HitStrategy::default_for::<R>()
-                    .name()
-                    .to_owned(),
+        &Tail {
+            doc: "The scene: the spheres, the ambient colour and the angle of view.",
+            scene: format!(
+                "pub static SCENE: cardray::minray::Scene<'static, BakedReal> = \
+                 cardray::minray::Scene::new(\n    &SPHERES,\n    {},\n    {},\n);",
+                vec_literal(ambient),
+                file.aov_degrees.literal()
             ),
-        ],
+            renderer: "cardray::minray::Renderer",
+            constructor: "with_focal_length(&SCENE, &SETTINGS, FOCAL_LENGTH)",
+            report: &[
+                ("renderer", "minray".to_owned()),
+                ("depth", options.depth.to_string()),
+                ("variant", options.variant.name().to_owned()),
+                (
+                    "hit_strategy",
+                    cardray::minray::HitStrategy::default_for::<R>()
+                        .name()
+                        .to_owned(),
+                ),
+            ],
+        },
     );
     Ok(s)
 }

@@ -11,8 +11,7 @@ use cardray::shapes::{Extent, FillRule};
 use cardray::{MAX_DEPTH, Vec3, geom, whitted};
 
 use super::{
-    ALLOW_FLOAT_LITERALS as ALLOW, BakeChoices, BakeJob, Head, vec_literal, write_head,
-    write_renderer, write_report, write_static_array,
+    BakeChoices, BakeJob, Head, Tail, vec_literal, write_head, write_static_array, write_tail,
 };
 use crate::formats::{Format, HostReal, Maths, with_format};
 use crate::scene_file::{
@@ -288,33 +287,28 @@ pub(super) fn world_as<R: HostReal>(
             c.focus_distance.literal()
         ),
     };
-    let _ = writeln!(
-        s,
-        "/// The world: objects, materials, lights, camera, ambient light and background."
-    );
-    let _ = writeln!(s, "{ALLOW}");
-    let _ = writeln!(
-        s,
-        "pub static WORLD: cardray::whitted::World<'static, BakedReal> = cardray::whitted::World::new(\n    \
-         &OBJECTS,\n    &MATERIALS,\n    &LIGHTS,\n    {camera},\n    {},\n    {},\n);",
-        vec_literal(data.ambient),
-        vec_literal(data.background)
-    );
-    write_renderer(
+    write_tail(
         &mut s,
-        "cardray::whitted::Renderer",
-        "new(&WORLD, &SETTINGS)",
-    );
-    write_report(
-        &mut s,
-        &[
-            ("renderer", "phong".to_owned()),
-            ("depth", settings.depth.to_string()),
-            ("sampling", sampling_words(settings.sampling)),
-            ("seed", settings.seed.to_string()),
-            ("objects", data.objects.len().to_string()),
-            ("lights", data.lights.len().to_string()),
-        ],
+        &Tail {
+            doc: "The world: objects, materials, lights, camera, ambient light and background.",
+            scene: format!(
+                "pub static WORLD: cardray::whitted::World<'static, BakedReal> = \
+                 cardray::whitted::World::new(\n    &OBJECTS,\n    &MATERIALS,\n    &LIGHTS,\n    \
+                 {camera},\n    {},\n    {},\n);",
+                vec_literal(data.ambient),
+                vec_literal(data.background)
+            ),
+            renderer: "cardray::whitted::Renderer",
+            constructor: "new(&WORLD, &SETTINGS)",
+            report: &[
+                ("renderer", "phong".to_owned()),
+                ("depth", settings.depth.to_string()),
+                ("sampling", sampling_words(settings.sampling)),
+                ("seed", settings.seed.to_string()),
+                ("objects", data.objects.len().to_string()),
+                ("lights", data.lights.len().to_string()),
+            ],
+        },
     );
     Ok(s)
 }
