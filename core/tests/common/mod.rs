@@ -10,6 +10,7 @@ use cardray::shapes::{Shape, Sphere};
 use cardray::{PixelRenderer, Real, Rgb8, Vec3, whitted};
 
 /// The lecture listing's five spheres and its ambient colour (`cardray::minray::listing`).
+#[allow(unused_imports)]
 pub(crate) use cardray::minray::listing::{AMBIENT, SPHERES as LISTING};
 
 /// Every pixel of a renderer's picture, row by row.
