@@ -72,7 +72,7 @@ fn main() -> Res {
     // minray's own renderer, same camera, same rays, with its shading model.
     let mut settings = minray::Settings::square::<f64>(WIDTH, 3, minray::Variant::Card);
     settings.height = HEIGHT;
-    let minray = minray::Renderer::new(&SCENE, &settings)?;
+    let minray = minray::Renderer::new(SCENE, &settings)?;
     let shaded = Canvas::from_fn(WIDTH, HEIGHT, |x, y| minray.pixel(x, y));
 
     let picture = grid(
