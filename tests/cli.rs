@@ -532,3 +532,22 @@ fn render_recommends_the_robust_strategy_for_far_scenes() {
     assert!(!run(&["--hit-strategy", "robust"]).contains("note:"));
     assert!(!run(&["--real", "f32"]).contains("note:"));
 }
+
+#[test]
+fn braces_nested_too_deep_are_refused_with_their_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!(
+        "#define DEPTH 3\n#define SIZE 8\n#define AOV 25\n#define NSPHERE 0\nAMBIENT = {}\n",
+        "{".repeat(30_000)
+    );
+    let path = scene(dir.path(), "deep.h", &text);
+    let picture = dir.path().join("out.ppm");
+    let out = cardray(&["render", path_str(&path), "-o", path_str(&picture)]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let message = stderr(&out);
+    assert!(
+        message.contains("deep.h:5: AMBIENT: braces nested more than 64 deep"),
+        "{message}"
+    );
+    assert!(!picture.exists());
+}

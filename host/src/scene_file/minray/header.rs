@@ -66,6 +66,9 @@ struct Parser<'t, 'a> {
 }
 
 const DEFINES: &str = "a minray header defines only DEPTH, SIZE, AOV and NSPHERE";
+/// How deep braces may nest inside an initializer; real headers nest 2 or 3 deep. The
+/// reader recurses once a level, so the limit keeps any file from exhausting the stack.
+const MAX_BRACE_DEPTH: usize = 64;
 const STATEMENTS: &str =
     "a minray header holds #define lines, `AMBIENT = {r, g, b};` and `SPHERE = {...};`";
 
@@ -248,7 +251,7 @@ impl<'a> Parser<'_, 'a> {
             }
         };
         let mut numbers = Vec::new();
-        let close_line = self.braced(name, open.line, &mut numbers)?;
+        let close_line = self.braced(name, open.line, 1, &mut numbers)?;
         match self.next_skipping_newlines() {
             Some(Token {
                 kind: Kind::Punct(';'),
@@ -296,11 +299,13 @@ impl<'a> Parser<'_, 'a> {
         Ok(())
     }
 
-    /// The rest of a `{ ... }` whose `{` was just read; returns the line of its `}`.
+    /// The rest of a `{ ... }` whose `{` was just read, `depth` braces deep (the outermost
+    /// is 1); returns the line of its `}`.
     fn braced(
         &mut self,
         name: &str,
         open_line: u32,
+        depth: usize,
         numbers: &mut Vec<At<f64>>,
     ) -> Result<u32, LineError> {
         let unclosed = || {
@@ -314,8 +319,17 @@ impl<'a> Parser<'_, 'a> {
             let t = self.next_skipping_newlines().ok_or_else(unclosed)?;
             match t.kind {
                 Kind::Punct('}') => return Ok(t.line),
+                Kind::Punct('{') if depth == MAX_BRACE_DEPTH => {
+                    return Err((
+                        t.line,
+                        format!(
+                            "{name}: braces nested more than {MAX_BRACE_DEPTH} deep (a minray \
+                             header needs 2 or 3)"
+                        ),
+                    ));
+                }
                 Kind::Punct('{') => {
-                    self.braced(name, t.line, numbers)?;
+                    self.braced(name, t.line, depth + 1, numbers)?;
                 }
                 Kind::Punct(sign @ ('-' | '+')) => {
                     let n = self.next_skipping_newlines().ok_or_else(unclosed)?;
@@ -537,6 +551,37 @@ mod tests {
     fn nested_braces_and_a_trailing_comma_are_ignored() {
         let s = parse(&one_sphere("{{0.,6.,.5},{1.,1.,1.},.9,.05,.2,.85,0.,1.7},")).unwrap();
         assert_eq!(s.spheres, [minray::Sphere::from_minray(GLASS)]);
+    }
+
+    #[test]
+    fn braces_nest_up_to_the_limit_and_no_deeper() {
+        let nested = |depth: usize| {
+            format!(
+                "{}0., 6., .5, 1., 1., 1., .9, .05, .2, .85, 0., 1.7{}",
+                "{".repeat(depth - 1),
+                "}".repeat(depth - 1)
+            )
+        };
+        // SPHERE's own brace is the first level.
+        let s = parse(&one_sphere(&nested(MAX_BRACE_DEPTH))).unwrap();
+        assert_eq!(s.spheres, [minray::Sphere::from_minray(GLASS)]);
+        assert_eq!(
+            error(&one_sphere(&nested(MAX_BRACE_DEPTH + 1))),
+            (
+                Some(7),
+                "SPHERE: braces nested more than 64 deep (a minray header needs 2 or 3)".to_owned()
+            )
+        );
+        // Far deeper than any stack holds when read recursively: an error, not a crash.
+        let text = format!("#define DEPTH 3\nAMBIENT =\n{}", "{".repeat(100_000));
+        assert_eq!(
+            error(&text),
+            (
+                Some(3),
+                "AMBIENT: braces nested more than 64 deep (a minray header needs 2 or 3)"
+                    .to_owned()
+            )
+        );
     }
 
     #[test]
