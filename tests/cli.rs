@@ -551,3 +551,69 @@ fn braces_nested_too_deep_are_refused_with_their_line() {
     );
     assert!(!picture.exists());
 }
+
+#[cfg(unix)]
+#[test]
+fn an_output_over_an_input_is_refused_and_the_input_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read(minray_h()).unwrap();
+    let h = dir.path().join("scene.h");
+    std::fs::write(&h, &text).unwrap();
+    let toml_text = std::fs::read(example("minray.toml")).unwrap();
+    let toml = dir.path().join("scene.toml");
+    std::fs::write(&toml, &toml_text).unwrap();
+    let dotted = dir.path().join(".").join("scene.h");
+    let link = dir.path().join("link.toml");
+    std::os::unix::fs::symlink(&toml, &link).unwrap();
+    let png = dir.path().join("chart.png");
+    let (h_, dotted_, toml_, link_, png_) = (
+        path_str(&h),
+        path_str(&dotted),
+        path_str(&toml),
+        path_str(&link),
+        path_str(&png),
+    );
+    let cases: [(&[&str], &str); 6] = [
+        (&["render", h_, "-o", dotted_], dotted_),
+        (&["render", toml_, "-o", toml_], toml_),
+        (&["bake", toml_, "-o", toml_], toml_),
+        (&["bake", toml_, "-o", link_], link_),
+        (
+            &["chart", h_, "-o", h_, "--size", "4", "--repeats", "1", "-q"],
+            h_,
+        ),
+        (
+            &[
+                "chart",
+                h_,
+                "-o",
+                png_,
+                "--csv",
+                dotted_,
+                "--size",
+                "4",
+                "--repeats",
+                "1",
+                "-q",
+            ],
+            dotted_,
+        ),
+    ];
+    for (args, output) in cases {
+        let out = cardray(args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", stderr(&out));
+        let message = stderr(&out);
+        assert!(
+            message.contains(&format!(
+                "cardray: {output}: this output is the input {} and would replace it; \
+                 choose another name",
+                args[1]
+            )),
+            "{args:?}: {message}"
+        );
+        assert_eq!(std::fs::read(&h).unwrap(), text, "{args:?}");
+        assert_eq!(std::fs::read(&toml).unwrap(), toml_text, "{args:?}");
+        assert!(!png.exists(), "{args:?}");
+    }
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 3);
+}

@@ -183,6 +183,7 @@ pub fn bake(file: &SceneFile, options: &BakeOptions) -> Result<String, SceneFile
 /// Reads the scene at `scene`, bakes it with `choices`, and writes the source to `output`.
 /// This is `cardray bake`.
 pub fn bake_file(scene: &Path, output: &Path, choices: &BakeChoices) -> Result<(), String> {
+    crate::output::refuse_output_over_input(&[output], &[scene]).map_err(|e| e.to_string())?;
     let file = crate::scene_file::load_any(scene).map_err(|e| e.to_string())?;
     let source = bake_scene(&file, choices)?;
     crate::output::write_atomically(output, source.as_bytes())

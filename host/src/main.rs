@@ -8,7 +8,7 @@ use cardray::{MAX_DEPTH, MAX_SIDE, minray};
 use cardray_host::analyze;
 use cardray_host::bake::SamplingChoice;
 use cardray_host::formats::{self, Format, Maths};
-use cardray_host::output::PictureFormat;
+use cardray_host::output::{PictureFormat, refuse_output_over_input};
 use cardray_host::parallel::Threads;
 use cardray_host::render::{Job, MinraySettings};
 use cardray_host::scene_file::{self, AnyScene};
@@ -197,6 +197,7 @@ fn report(result: Result<(), String>) -> ExitCode {
 }
 
 fn render_command(args: &RenderArgs) -> Result<(), String> {
+    refuse_output_over_input(&[&args.output], &[&args.scene]).map_err(|e| e.to_string())?;
     let file = match scene_file::load_any(&args.scene).map_err(|e| e.to_string())? {
         AnyScene::Minray(file) => file,
         AnyScene::World(world) => return render_world::render(args, &world),

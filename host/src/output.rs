@@ -194,6 +194,30 @@ impl AtomicPicture {
     }
 }
 
+/// Refuses an output that is one of the command's inputs, before any work, so a run never
+/// writes over the file it reads (`cardray bake scene.toml -o scene.toml`). Paths are
+/// compared canonicalised: `./scene.h`, `scene.h` and a symlink to it are the same file. An
+/// output that does not exist yet is no input.
+pub fn refuse_output_over_input(outputs: &[&Path], inputs: &[&Path]) -> Result<(), OutputError> {
+    for output in outputs {
+        let Ok(written) = output.canonicalize() else {
+            continue;
+        };
+        for input in inputs {
+            if input.canonicalize().is_ok_and(|read| read == written) {
+                return Err(OutputError::new(
+                    output,
+                    format!(
+                        "this output is the input {} and would replace it; choose another name",
+                        input.display()
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A temporary file in `path`'s directory, readable as an ordinary file (0644): what
 /// becomes `path` when it is complete.
 fn temp_beside(path: &Path) -> io::Result<tempfile::NamedTempFile> {
@@ -253,6 +277,36 @@ mod tests {
     use super::*;
 
     const ROW: [Rgb8; 2] = [Rgb8::new(1, 2, 3), Rgb8::new(250, 0, 7)];
+
+    #[test]
+    fn an_output_that_is_an_input_is_refused_under_any_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let scene = dir.path().join("scene.h");
+        std::fs::write(&scene, b"scene").unwrap();
+        let other = dir.path().join("other.h");
+        let dotted = dir.path().join(".").join("scene.h");
+        let e = refuse_output_over_input(&[&other, &dotted], &[&scene]).unwrap_err();
+        assert_eq!(e.path, dotted);
+        assert_eq!(
+            e.message,
+            format!(
+                "this output is the input {} and would replace it; choose another name",
+                scene.display()
+            )
+        );
+        #[cfg(unix)]
+        {
+            let link = dir.path().join("link.h");
+            std::os::unix::fs::symlink(&scene, &link).unwrap();
+            assert!(refuse_output_over_input(&[&link], &[&scene]).is_err());
+            assert!(refuse_output_over_input(&[&scene], &[&link]).is_err());
+        }
+        // Neither a file that does not exist yet nor another existing file is an input.
+        assert!(refuse_output_over_input(&[&other], &[&scene]).is_ok());
+        std::fs::write(&other, b"other").unwrap();
+        assert!(refuse_output_over_input(&[&other], &[&scene]).is_ok());
+        assert_eq!(std::fs::read(&scene).unwrap(), b"scene");
+    }
 
     #[test]
     fn binary_and_ascii_ppm() {

@@ -299,6 +299,9 @@ pub const REFERENCE_SAMPLES: u32 = 8;
 
 /// Runs `cardray chart`.
 pub fn run(args: &ChartArgs) -> Result<(), String> {
+    let mut outputs = vec![args.output.as_path()];
+    outputs.extend(args.csv.as_deref());
+    crate::output::refuse_output_over_input(&outputs, &[&args.scene]).map_err(|e| e.to_string())?;
     let any = scene_file::load_any(&args.scene).map_err(|e| e.to_string())?;
     let scene = ChartScene::of(&any, args.minray_variant)?;
     let variant = match scene {
