@@ -39,10 +39,6 @@ pub enum FillRule {
 /// this orientation the lecture's half-plane test reads exactly as written (`N x e`
 /// points into the polygon); with the lecture's own `N` it would point out.
 ///
-/// A self-intersecting outline whose signed areas cancel (a symmetric bow-tie) has a zero
-/// Newell sum; its plane is then found from the vertices instead
-/// ([`Polygon::plane_normal`]). Only vertices all on one line span no plane.
-///
 /// # Inside
 ///
 /// The hit point is tested in 2D, as the lecture suggests, by dropping the coordinate of
@@ -206,33 +202,6 @@ impl<R: Real> Polygon<'_, R> {
         n
     }
 
-    /// The normal the polygon is intersected and validated with: [`Self::newell_normal`],
-    /// unless its sums cancel exactly, as they do for a symmetric self-intersecting outline
-    /// (a bow-tie, whose lobes have opposite signed areas). Then it is the longest cross
-    /// product `(v_i - v_1) x (v_j - v_1)` over vertex pairs: any two non-parallel
-    /// directions from `v_1` span a planar polygon's plane. Zero when every vertex is on one
-    /// line.
-    pub fn plane_normal(&self) -> Vec3<R> {
-        let n = self.newell_normal();
-        if n != Vec3::ZERO {
-            return n;
-        }
-        let Some((&origin, rest)) = self.vertices.split_first() else {
-            return n;
-        };
-        let (mut best, mut best_length) = (Vec3::ZERO, R::ZERO);
-        for (i, &a) in rest.iter().enumerate() {
-            for &b in &rest[i + 1..] {
-                let c = (a - origin).cross(b - origin);
-                let length = c.dot(c);
-                if length > best_length {
-                    (best, best_length) = (c, length);
-                }
-            }
-        }
-        best
-    }
-
     /// The lecture's normal `(v_n - v_1) x (v_2 - v_1)`, not normalised (zero for fewer than
     /// three vertices). For a convex polygon it is anti-parallel to
     /// [`Self::newell_normal`]; kept for teaching and tests.
@@ -249,18 +218,17 @@ impl<R: Real> Polygon<'_, R> {
         }
     }
 
-    /// The nearest hit with `t_min < t < t_max`, if any; the normal is the unit
-    /// [`Self::plane_normal`] (both `normal` and `geometric_normal`). A ray parallel to the
-    /// plane misses.
+    /// The nearest hit with `t_min < t < t_max`, if any; the normal is the unit Newell
+    /// normal (both `normal` and `geometric_normal`). A ray parallel to the plane misses.
     pub fn intersect(&self, ray: &Ray<R>, t_min: R, t_max: R) -> Option<SurfaceHit<R>> {
-        let n = self.plane_normal();
+        let n = self.newell_normal();
         let t = self.pierce(n, ray, t_min, t_max)?;
         Some(SurfaceHit::new(t, n.try_unit()?))
     }
 
     /// Whether the ray hits the polygon with `t_min < t < t_max` (no normal is computed).
     pub fn hits(&self, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
-        self.pierce(self.plane_normal(), ray, t_min, t_max)
+        self.pierce(self.newell_normal(), ray, t_min, t_max)
             .is_some()
     }
 
@@ -268,7 +236,7 @@ impl<R: Real> Polygon<'_, R> {
     /// polygon's [`FillRule`]. A point off the plane is judged by its projection along the
     /// dropped axis (see [`Polygon`], also for points on the boundary).
     pub fn contains(&self, p: Vec3<R>) -> bool {
-        self.contains_in(Projection::along(self.plane_normal()), p)
+        self.contains_in(Projection::along(self.newell_normal()), p)
     }
 
     /// The winding number of the polygon around `p` (assumed in the plane): how many times
@@ -276,7 +244,7 @@ impl<R: Real> Polygon<'_, R> {
     /// points to. 1 inside a simple polygon, 0 outside, 2 in a pentagram's centre. Points
     /// on the boundary follow the rule described on [`Polygon`].
     pub fn winding_number(&self, p: Vec3<R>) -> i32 {
-        self.winding_in(Projection::along(self.plane_normal()), p)
+        self.winding_in(Projection::along(self.newell_normal()), p)
     }
     /// The box of the vertices.
     pub fn bounds(&self) -> Option<Aabb<R>> {
@@ -285,8 +253,8 @@ impl<R: Real> Polygon<'_, R> {
 
     /// Checks the numbers; the reason names the problem.
     ///
-    /// At least three finite vertices, no two consecutive ones equal, a non-zero
-    /// [`Self::plane_normal`] (the vertices are not all on one line), every vertex within
+    /// At least three finite vertices, no two consecutive ones equal, a non-zero Newell
+    /// normal (the polygon encloses an area), every vertex within
     /// [`Self::PLANARITY_TOLERANCE`] of the plane (relative to the polygon's size), and for
     /// [`FillRule::Convex`]: convex, i.e. every vertex on the inner side of every edge
     /// (within the same tolerance) and the boundary going round once.
@@ -303,9 +271,9 @@ impl<R: Real> Polygon<'_, R> {
         if self.edges().any(|(a, b)| a == b) {
             return Err("polygon has two equal consecutive vertices (a zero-length edge)");
         }
-        let n = self.plane_normal();
+        let n = self.newell_normal();
         if n == Vec3::ZERO {
-            return Err("polygon is degenerate: its vertices are all on one line");
+            return Err("polygon is degenerate: it encloses no area (zero Newell normal)");
         }
         let Some(unit) = n.try_unit() else {
             return Err("polygon normal overflows or underflows");
@@ -767,74 +735,6 @@ mod tests {
         }
     }
 
-    /// The symmetric bow-tie in y = 0: its lobes' signed areas cancel, so the Newell
-    /// normal is zero, yet it spans a plane and encloses an area of 2.
-    fn bowtie_in_y0<R: Real>() {
-        let bowtie: [Vec3<R>; 4] = [
-            v(-1., 0., -1.),
-            v(1., 0., 1.),
-            v(1., 0., -1.),
-            v(-1., 0., 1.),
-        ];
-        assert_eq!(
-            Polygon::new(&bowtie, FillRule::NonZero).newell_normal(),
-            Vec3::ZERO
-        );
-        let along_y = |x: f64, z: f64| Ray::new(v(x, 1., z), v(0., -1., 0.));
-        // Lobes x > 0 (winding -1 seen from the normal's side) and x < 0 (winding +1):
-        // inside under both rules; the crossing count is odd in each.
-        for rule in [FillRule::NonZero, FillRule::EvenOdd] {
-            let poly = Polygon::new(&bowtie, rule);
-            assert_eq!(poly.validate(), Ok(()), "{rule:?}");
-            let n = poly.plane_normal();
-            assert!(
-                n.x == R::ZERO && n.z == R::ZERO && n.y != R::ZERO,
-                "{rule:?}"
-            );
-            let windings = [(0.5, 0.), (-0.5, 0.)].map(|(x, z)| poly.winding_number(v(x, 0., z)));
-            assert_eq!(windings[0], -windings[1], "{rule:?}");
-            assert_eq!(windings[0].abs(), 1, "{rule:?}");
-            for (x, z) in [(0.5, 0.), (-0.5, 0.), (0.9, -0.8), (-0.9, 0.8)] {
-                let hit = poly.intersect(&along_y(x, z), R::ZERO, inf()).unwrap();
-                assert_eq!(hit.t, R::ONE, "{rule:?} ({x}, {z})");
-                assert!(
-                    poly.hits(&along_y(x, z), R::ZERO, inf()),
-                    "{rule:?} ({x}, {z})"
-                );
-            }
-            for (x, z) in [(0., 0.5), (0., -0.5), (0.5, 0.8), (-0.5, -0.8), (1.5, 0.)] {
-                assert!(
-                    !poly.hits(&along_y(x, z), R::ZERO, inf()),
-                    "{rule:?} ({x}, {z})"
-                );
-                assert!(poly.intersect(&along_y(x, z), R::ZERO, inf()).is_none());
-            }
-        }
-        // Not convex, whatever its normal.
-        assert!(
-            Polygon::new(&bowtie, FillRule::Convex)
-                .validate()
-                .unwrap_err()
-                .contains("not convex")
-        );
-        // Collinear vertices still span no plane.
-        let line: [Vec3<R>; 4] = [v(0., 0., 0.), v(1., 1., 0.), v(3., 3., 0.), v(2., 2., 0.)];
-        assert_eq!(
-            Polygon::new(&line, FillRule::NonZero).validate(),
-            Err("polygon is degenerate: its vertices are all on one line")
-        );
-    }
-
-    #[test]
-    fn bowtie_whose_newell_normal_cancels_f64() {
-        bowtie_in_y0::<f64>();
-    }
-
-    #[test]
-    fn bowtie_whose_newell_normal_cancels_f32() {
-        bowtie_in_y0::<f32>();
-    }
-
     #[test]
     fn validate_names_the_problem() {
         let err = |vs: &[Vec3<f64>], rule| Polygon::new(vs, rule).validate().unwrap_err();
@@ -846,8 +746,9 @@ mod tests {
         assert!(err(&line, FillRule::NonZero).contains("degenerate"));
         let repeated = [v(0., 0., 0.), v(1., 0., 0.), v(1., 1., 0.), v(0., 0., 0.)];
         assert!(err(&repeated, FillRule::EvenOdd).contains("zero-length edge"));
-        let coincident = [v(1., 2., 3.), v(0., 0., 0.), v(1., 2., 3.), v(0., 0., 0.)];
-        assert!(err(&coincident, FillRule::EvenOdd).contains("degenerate"));
+        // A figure eight: its two lobes cancel.
+        let bowtie = [v(0., 0., 0.), v(1., 1., 0.), v(1., 0., 0.), v(0., 1., 0.)];
+        assert!(err(&bowtie, FillRule::NonZero).contains("degenerate"));
         let bent = [v(0., 0., 0.), v(1., 0., 0.), v(1., 1., 0.), v(0., 1., 0.01)];
         assert!(err(&bent, FillRule::NonZero).contains("not planar"));
         // Within the tolerance: 1e-5 of a unit square is accepted.
