@@ -40,6 +40,7 @@
 // `deny`, not `forbid`: the one exception is `num::hw_sqrt`, the FPU's square root.
 #![deny(unsafe_code)]
 
+pub mod accel;
 pub mod error;
 pub mod geom;
 pub mod minray;

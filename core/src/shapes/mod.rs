@@ -24,6 +24,8 @@ mod cone;
 #[cfg(any(feature = "shape-cylinder", feature = "shape-cone"))]
 #[cfg_attr(not(feature = "shape-cylinder"), allow(dead_code, unreachable_pub))]
 mod cylinder;
+#[cfg(feature = "shape-mesh")]
+mod mesh;
 mod plane;
 #[cfg(feature = "shape-polygon")]
 mod polygon;
@@ -64,6 +66,8 @@ pub use aabox::AaBox;
 pub use cone::Cone;
 #[cfg(feature = "shape-cylinder")]
 pub use cylinder::Cylinder;
+#[cfg(feature = "shape-mesh")]
+pub use mesh::Mesh;
 pub use plane::Plane;
 #[cfg(feature = "shape-polygon")]
 pub use polygon::{FillRule, Polygon};
@@ -135,8 +139,11 @@ pub enum Shape<'a, R> {
     /// A planar polygon, convex or not.
     #[cfg(feature = "shape-polygon")]
     Polygon(Polygon<'a, R>),
-    /// Keeps the lifetime when polygons are compiled out; never constructed.
-    #[cfg(not(feature = "shape-polygon"))]
+    /// A triangle mesh (borrowed: one object per mesh, however many triangles).
+    #[cfg(feature = "shape-mesh")]
+    Mesh(&'a Mesh<'a, R>),
+    /// Keeps the lifetime when polygons and meshes are compiled out; never constructed.
+    #[cfg(not(any(feature = "shape-polygon", feature = "shape-mesh")))]
     #[doc(hidden)]
     _Borrowed(core::marker::PhantomData<&'a ()>, core::convert::Infallible),
 }
@@ -158,7 +165,9 @@ macro_rules! each_shape {
             Shape::Triangle($s) => $body,
             #[cfg(feature = "shape-polygon")]
             Shape::Polygon($s) => $body,
-            #[cfg(not(feature = "shape-polygon"))]
+            #[cfg(feature = "shape-mesh")]
+            Shape::Mesh($s) => $body,
+            #[cfg(not(any(feature = "shape-polygon", feature = "shape-mesh")))]
             Shape::_Borrowed(_, never) => match *never {},
         }
     };
@@ -172,7 +181,7 @@ impl<R: Real> Shape<'_, R> {
     }
 
     /// Whether the ray hits the shape with `t_min < t < t_max` (the cheap path for shadow
-    /// rays: no normal is computed where a shape can avoid it). Only triangles and polygons
+    /// rays: no normal is computed where a shape can avoid it). Only triangles, polygons and meshes
     /// have a cheaper test than their `intersect`; the others share [`Self::intersect`]'s
     /// one match, which keeps firmware smaller and faster than a match of their own `hits`
     /// (measured: 200 bytes and 5 instructions a pixel on the M4F, `primitives.toml`).
@@ -183,6 +192,8 @@ impl<R: Real> Shape<'_, R> {
             Self::Triangle(s) => s.hits(ray, t_min, t_max),
             #[cfg(feature = "shape-polygon")]
             Self::Polygon(s) => s.hits(ray, t_min, t_max),
+            #[cfg(feature = "shape-mesh")]
+            Self::Mesh(s) => s.hits(ray, t_min, t_max),
             _ => self.intersect(ray, t_min, t_max).is_some(),
         }
     }

@@ -84,11 +84,11 @@ impl<R: Copy> Triangle<R> {
 }
 
 /// Where a ray pierces a triangle: the distance and the barycentric coordinates.
-struct Pierce<R> {
-    t: R,
-    bary: [R; 3],
+pub(super) struct Pierce<R> {
+    pub(super) t: R,
+    pub(super) bary: [R; 3],
     /// `(B - A) x (C - A)`, not normalised.
-    n: Vec3<R>,
+    pub(super) n: Vec3<R>,
 }
 
 impl<R: Real> Triangle<R> {
@@ -98,7 +98,12 @@ impl<R: Real> Triangle<R> {
     /// normals, the geometric one otherwise; `geometric_normal` is always
     /// `(B - A) x (C - A)` normalised. A ray parallel to the plane misses.
     pub fn intersect(&self, ray: &Ray<R>, t_min: R, t_max: R) -> Option<SurfaceHit<R>> {
-        let hit = self.pierce(ray, t_min, t_max)?;
+        self.surface(self.pierce(ray, t_min, t_max)?)
+    }
+
+    /// The hit's normals from where the ray pierced.
+    #[inline]
+    pub(super) fn surface(&self, hit: Pierce<R>) -> Option<SurfaceHit<R>> {
         let geometric = hit.n.try_unit()?;
         let normal = self
             .normals
@@ -173,9 +178,9 @@ impl<R: Real> Triangle<R> {
         Ok(())
     }
 
-    /// The shared part of [`Self::intersect`] and [`Self::hits`].
+    /// The shared part of [`Self::intersect`] and [`Self::hits`] (and of a mesh's).
     #[inline]
-    fn pierce(&self, ray: &Ray<R>, t_min: R, t_max: R) -> Option<Pierce<R>> {
+    pub(super) fn pierce(&self, ray: &Ray<R>, t_min: R, t_max: R) -> Option<Pierce<R>> {
         let [a, b, c] = self.vertices;
         let d = ray.dir;
         let n = (b - a).cross(c - a);

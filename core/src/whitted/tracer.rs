@@ -17,6 +17,7 @@ use super::material::Material;
 use super::object::Object;
 use super::sampling::PixelRng;
 use super::world::World;
+use crate::accel::{self, Accel};
 use crate::geom::{offset_point, reflect, refract};
 use crate::num::powi;
 use crate::shapes::SurfaceHit;
@@ -26,6 +27,7 @@ use crate::{Ray, Real, Vec3};
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Tracer<'w, R> {
     objects: &'w [Object<'w, R>],
+    accel: Accel<'w, R>,
     materials: &'w [Material<R>],
     lights: &'w [Light<R>],
     ambient: Vec3<R>,
@@ -38,6 +40,7 @@ impl<'w, R: Real> Tracer<'w, R> {
     pub(crate) fn new(world: &World<'w, R>) -> Self {
         Self {
             objects: world.objects,
+            accel: world.accel,
             materials: world.materials,
             lights: world.lights,
             ambient: world.ambient,
@@ -46,22 +49,24 @@ impl<'w, R: Real> Tracer<'w, R> {
         }
     }
 
-    /// The nearest object on the ray with `0 < t < t_max`.
+    /// The nearest object on the ray with `0 < t`: linear search's answer (the lowest
+    /// index among equally near objects), through the world's structure if it has one.
     fn nearest(&self, ray: &Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {
-        let mut best: Option<(&'w Object<'w, R>, SurfaceHit<R>)> = None;
-        let mut t_max = self.far;
-        for object in self.objects {
-            if let Some(hit) = object.intersect(ray, R::ZERO, t_max) {
-                t_max = hit.t;
-                best = Some((object, hit));
-            }
-        }
-        best
+        let objects = self.objects;
+        accel::nearest(&self.accel, objects.len(), ray, self.far, |i, t_max| {
+            let hit = objects.get(i)?.intersect(ray, R::ZERO, t_max)?;
+            Some((hit.t, hit))
+        })
+        .and_then(|(i, _, hit)| Some((objects.get(i)?, hit)))
     }
 
-    /// Whether anything lies on the ray with `0 < t < t_max` (the cheap shadow test).
+    /// Whether anything lies on the ray with `0 < t < t_max` (the cheap shadow test; the
+    /// first blocker ends it).
     fn occluded(&self, ray: &Ray<R>, t_max: R) -> bool {
-        self.objects.iter().any(|o| o.hits(ray, R::ZERO, t_max))
+        let objects = self.objects;
+        accel::any(&self.accel, objects.len(), ray, t_max, |i| {
+            objects.get(i).is_some_and(|o| o.hits(ray, R::ZERO, t_max))
+        })
     }
 
     /// The colour seen along `ray` with `depth` levels of rays left (0 gives black).

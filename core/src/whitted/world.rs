@@ -5,6 +5,7 @@ use super::light::Light;
 use super::material::Material;
 use super::object::Object;
 use super::sampling::Sampling;
+use crate::accel::Accel;
 use crate::error::SceneError;
 use crate::geom::Transform;
 use crate::shapes::Shape;
@@ -55,6 +56,8 @@ pub struct World<'a, R> {
     pub ambient: Vec3<R>,
     /// What a ray that hits nothing sees.
     pub background: Vec3<R>,
+    /// The structure over `objects` ([`Accel::NONE`]: every ray tests every object).
+    pub accel: Accel<'a, R>,
 }
 
 impl<'a, R> World<'a, R> {
@@ -74,7 +77,16 @@ impl<'a, R> World<'a, R> {
             camera,
             ambient,
             background,
+            accel: Accel::NONE,
         }
+    }
+}
+
+impl<'a, R: Copy> World<'a, R> {
+    /// The same world with a structure over its objects (built from their
+    /// [`Object::bounds`]); the pictures are the same bytes, only sooner.
+    pub const fn with_accel(self, accel: Accel<'a, R>) -> Self {
+        Self { accel, ..self }
     }
 }
 
@@ -129,6 +141,13 @@ impl<R: Real> World<'_, R> {
                 });
             }
         }
+        self.accel
+            .validate(self.objects.len())
+            .map_err(|reason| SceneError::Invalid {
+                what: "acceleration structure",
+                index: 0,
+                reason,
+            })?;
         self.check_format_range()
     }
 

@@ -1,0 +1,381 @@
+//! What every structure's exactness test shares: random worlds of every primitive under
+//! transforms, rays that run along planes and through edges, builders that leak their
+//! buffers (a test's structures live as long as it does), and the comparison with linear
+//! search.
+
+use cardray::accel::{self, Accel, AccelKind, Structure};
+use cardray::geom::{Aabb, Transform};
+use cardray::shapes::{
+    AaBox, Cone, Cylinder, Extent, FillRule, Mesh, Plane, Polygon, Shape, Sphere, Triangle,
+};
+use cardray::{Ray, Real, Rgb8, Vec3, whitted};
+
+/// A deterministic generator (SplitMix64).
+pub(crate) struct Rng(pub(crate) u64);
+
+impl Rng {
+    pub(crate) fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    pub(crate) fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub(crate) fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+    pub(crate) fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+    pub(crate) fn point(&mut self, half: f64) -> Vec3<f64> {
+        Vec3::new(
+            self.range(-half, half),
+            self.range(-half, half),
+            self.range(-half, half),
+        )
+    }
+}
+
+pub(crate) fn v<R: Real>(p: Vec3<f64>) -> Vec3<R> {
+    Vec3::from_f64(p)
+}
+
+fn leak<T>(v: Vec<T>) -> &'static [T] {
+    Box::leak(v.into_boxed_slice())
+}
+
+/// Builds `kind` over `boxes` into leaked buffers. Each structure adds its arm here.
+pub(crate) fn build<R: Real>(kind: AccelKind, boxes: &[Option<Aabb<R>>]) -> Accel<'static, R> {
+    let mut unbounded = vec![0u32; boxes.len()];
+    let n = accel::unbounded_into(boxes, &mut unbounded).unwrap().len();
+    unbounded.truncate(n);
+    let unbounded = leak(unbounded);
+    let structure = match kind {
+        AccelKind::None => return Accel::NONE,
+        AccelKind::Bvh => {
+            let (nodes, indices) = accel::Bvh::<R>::capacity(boxes.len());
+            let nodes = Box::leak(
+                vec![accel::BvhNode::new(Aabb::point(Vec3::ZERO), 0, 0); nodes].into_boxed_slice(),
+            );
+            let indices = Box::leak(vec![0u32; indices].into_boxed_slice());
+            Structure::Bvh(accel::Bvh::build(boxes, nodes, indices).unwrap())
+        }
+        other => panic!("{} is not built by the test support yet", other.name()),
+    };
+    Accel::new(structure, unbounded)
+}
+
+/// The boxes of `objects` (world coordinates).
+pub(crate) fn boxes<R: Real>(objects: &[whitted::Object<'_, R>]) -> Vec<Option<Aabb<R>>> {
+    objects.iter().map(|o| o.bounds()).collect()
+}
+
+/// A closed mesh: an octahedron-like sphere of `2 + 4 * rings ...` subdivided as a UV
+/// sphere, every edge shared by two triangles.
+pub(crate) fn uv_sphere<R: Real>(
+    centre: Vec3<f64>,
+    radius: f64,
+    kind: AccelKind,
+) -> &'static Mesh<'static, R> {
+    let (rings, segments) = (6usize, 8usize);
+    let mut positions = vec![v::<R>(centre + Vec3::new(0.0, 0.0, radius))];
+    for i in 1..rings {
+        let theta = core::f64::consts::PI * i as f64 / rings as f64;
+        for j in 0..segments {
+            let phi = 2.0 * core::f64::consts::PI * j as f64 / segments as f64;
+            let p = Vec3::new(
+                theta.sin() * phi.cos(),
+                theta.sin() * phi.sin(),
+                theta.cos(),
+            );
+            positions.push(v(centre + p * radius));
+        }
+    }
+    positions.push(v(centre - Vec3::new(0.0, 0.0, radius)));
+    let last = (positions.len() - 1) as u32;
+    let ring = |i: usize, j: usize| (1 + (i - 1) * segments + j % segments) as u32;
+    let mut triangles = Vec::new();
+    for j in 0..segments {
+        triangles.push([0, ring(1, j), ring(1, j + 1)]);
+        triangles.push([last, ring(rings - 1, j + 1), ring(rings - 1, j)]);
+    }
+    for i in 1..rings - 1 {
+        for j in 0..segments {
+            triangles.push([ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)]);
+            triangles.push([ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)]);
+        }
+    }
+    let positions = leak(positions);
+    let triangles = leak(triangles);
+    let mesh = Mesh::new(positions, &[], triangles);
+    let mut tri_boxes = vec![None; triangles.len()];
+    mesh.triangle_boxes(&mut tri_boxes);
+    let mesh = mesh.with_accel(build(kind, &tri_boxes));
+    mesh.validate().unwrap();
+    Box::leak(Box::new(mesh))
+}
+
+/// A random object of any primitive, a third of them under a random transform.
+fn object<R: Real>(rng: &mut Rng, half: f64, mesh_kind: AccelKind) -> whitted::Object<'static, R> {
+    let c = rng.point(half);
+    let s = rng.range(0.2, 1.5);
+    let shape: Shape<'static, R> = match rng.below(8) {
+        0 => Shape::Sphere(Sphere::new(v(c), R::from_f64(s))),
+        1 => Shape::Cylinder(Cylinder::new(
+            R::from_f64(s * 0.5),
+            Extent::Capped {
+                z_min: R::from_f64(c.z - s),
+                z_max: R::from_f64(c.z + s),
+            },
+        )),
+        2 => Shape::Cone(Cone::new(Extent::Capped {
+            z_min: R::from_f64(0.2),
+            z_max: R::from_f64(s + 0.2),
+        })),
+        3 => Shape::AaBox(AaBox::new(
+            v(c - Vec3::new(s, s * 0.5, s * 0.7)),
+            v(c + Vec3::new(s * 0.6, s, s * 0.3)),
+        )),
+        4 => Shape::Triangle(Triangle::flat([
+            v(c),
+            v(c + rng.point(s)),
+            v(c + rng.point(s)),
+        ])),
+        5 => {
+            let n = 3 + rng.below(4);
+            let pts: Vec<Vec3<R>> = (0..n)
+                .map(|k| {
+                    let a = 2.0 * core::f64::consts::PI * k as f64 / n as f64;
+                    v(c + Vec3::new(a.cos() * s, a.sin() * s * rng.range(0.5, 1.0), 0.0))
+                })
+                .collect();
+            Shape::Polygon(Polygon::new(leak(pts), FillRule::EvenOdd))
+        }
+        6 => Shape::Mesh(uv_sphere(c, s, mesh_kind)),
+        _ => Shape::Sphere(Sphere::new(v(c), R::from_f64(s * 0.3))),
+    };
+    let material = 0;
+    if rng.below(3) == 0 {
+        let (a, b) = (rng.range(-1.0, 1.0), rng.range(0.6, 1.4));
+        let rows = [
+            [b * a.cos(), -a.sin(), 0.1, rng.range(-1.0, 1.0)],
+            [a.sin(), b * a.cos(), 0.0, rng.range(-1.0, 1.0)],
+            [0.0, 0.2, 1.1, rng.range(-1.0, 1.0)],
+        ];
+        let t = Transform::<f64>::try_from_rows(rows).unwrap();
+        whitted::Object::transformed(shape, Transform::from_f64(&t), material)
+    } else {
+        whitted::Object::new(shape, material)
+    }
+}
+
+/// `count` random objects in a cube of side `2 half`, plus `planes` planes, some objects
+/// repeated exactly (equal `t` for every ray that meets them: the tie rule decides).
+pub(crate) fn random_objects<R: Real>(
+    seed: u64,
+    count: usize,
+    half: f64,
+    planes: usize,
+    mesh_kind: AccelKind,
+) -> Vec<whitted::Object<'static, R>> {
+    let mut rng = Rng(seed);
+    let mut objects: Vec<whitted::Object<'static, R>> = (0..count)
+        .map(|_| object(&mut rng, half, mesh_kind))
+        .collect();
+    for k in 0..count / 10 {
+        let o = objects[k * 7 % count];
+        objects.push(o);
+    }
+    for _ in 0..planes {
+        let n = rng.point(1.0);
+        objects.insert(
+            rng.below(objects.len()),
+            whitted::Object::new(
+                Shape::Plane(Plane::new(
+                    v(Vec3::new(0.0, 0.0, -half - 1.0)),
+                    v(Vec3::new(n.x * 0.1, n.y * 0.1, 1.0)),
+                )),
+                0,
+            ),
+        );
+    }
+    objects
+}
+
+/// Rays from random points to random points, rays along the coordinate axes through
+/// object corners and box faces (exactly in split and cell planes), and rays through
+/// triangle vertices and edge midpoints.
+pub(crate) fn rays<R: Real>(
+    seed: u64,
+    objects: &[whitted::Object<'_, R>],
+    count: usize,
+    half: f64,
+) -> Vec<Ray<R>> {
+    let mut rng = Rng(seed);
+    let mut rays = Vec::new();
+    for _ in 0..count {
+        let o = rng.point(half * 2.5);
+        let target = rng.point(half);
+        rays.push(Ray::new(v(o), v(target - o)));
+    }
+    for o in objects.iter().take(count / 4) {
+        let Some(b) = o.bounds() else { continue };
+        let b = b.to_f64();
+        for (p, d) in [
+            (b.min, Vec3::new(1.0, 0.0, 0.0)),
+            (b.max, Vec3::new(0.0, -1.0, 0.0)),
+            (
+                Vec3::new(b.min.x, (b.min.y + b.max.y) * 0.5, b.max.z),
+                Vec3::new(0.0, 0.0, -1.0),
+            ),
+            ((b.min + b.max) * 0.5, Vec3::new(0.0, 0.0, 1.0)),
+        ] {
+            rays.push(Ray::new(v(p - d * (half * 3.0)), v(d)));
+        }
+        let vertices: Vec<Vec3<f64>> = match o.shape {
+            Shape::Triangle(t) => t.vertices.iter().map(|p| p.to_f64()).collect(),
+            Shape::Mesh(m) => m.positions.iter().take(12).map(|p| p.to_f64()).collect(),
+            _ => Vec::new(),
+        };
+        if o.transform.is_none() {
+            for w in vertices.windows(2) {
+                for p in [w[0], (w[0] + w[1]) * 0.5] {
+                    let from = rng.point(half * 2.5);
+                    rays.push(Ray::new(v(from), v(p - from)));
+                }
+            }
+        }
+    }
+    rays
+}
+
+/// What linear search and the structure answer for one ray: the object, the bits of `t`,
+/// and the normals.
+type Answer = Option<(usize, u64, [u64; 6])>;
+
+fn answer<R: Real>(
+    accel: &Accel<'_, R>,
+    objects: &[whitted::Object<'_, R>],
+    ray: &Ray<R>,
+) -> Answer {
+    accel::nearest(
+        accel,
+        objects.len(),
+        ray,
+        R::from_f64(f64::INFINITY),
+        |i, t_max| {
+            let hit = objects[i].intersect(ray, R::ZERO, t_max)?;
+            Some((hit.t, hit))
+        },
+    )
+    .map(|(i, t, hit)| {
+        let n = hit.normal.to_f64();
+        let g = hit.geometric_normal.to_f64();
+        (
+            i,
+            t.to_f64().to_bits(),
+            [n.x, n.y, n.z, g.x, g.y, g.z].map(f64::to_bits),
+        )
+    })
+}
+
+/// Asserts `kind` answers every ray as linear search does (same object, same `t` to the
+/// bit, same normals; and the same shadow answer to every `t_max`), for random worlds of
+/// every primitive in `f64` and `f32`. Returns how many rays were compared.
+pub(crate) fn assert_exact(kind: AccelKind) -> usize {
+    let mut compared = 0;
+    for (seed, count) in [(1, 8), (2, 60), (3, 200)] {
+        compared += exact_in::<f64>(kind, seed, count);
+        compared += exact_in::<f32>(kind, seed + 100, count);
+    }
+    compared
+}
+
+fn exact_in<R: Real>(kind: AccelKind, seed: u64, count: usize) -> usize {
+    let half = 6.0;
+    let objects = random_objects::<R>(seed, count, half, 2, kind);
+    let built = build(kind, &boxes(&objects));
+    built.validate(objects.len()).unwrap();
+    let rays = rays::<R>(seed ^ 0x55, &objects, 400, half);
+    for (k, ray) in rays.iter().enumerate() {
+        let linear = answer(&Accel::NONE, &objects, ray);
+        let fast = answer(&built, &objects, ray);
+        assert_eq!(
+            fast,
+            linear,
+            "{} ({}) differs from linear search on ray {k} {ray:?}",
+            kind.name(),
+            R::NAME
+        );
+        for t_max in [0.5, 3.0, 1e30] {
+            let t_max = R::from_f64(t_max);
+            let any = |a: &Accel<'_, R>| {
+                accel::any(a, objects.len(), ray, t_max, |i| {
+                    objects[i].hits(ray, R::ZERO, t_max)
+                })
+            };
+            assert_eq!(
+                any(&built),
+                any(&Accel::NONE),
+                "{} shadow answer differs on ray {k}",
+                kind.name()
+            );
+        }
+    }
+    rays.len()
+}
+
+/// Renders a random world with lights at 40 x 40 with and without `kind` (objects and
+/// meshes alike) and asserts the pictures are the same bytes.
+pub(crate) fn assert_same_picture(kind: AccelKind) {
+    let objects = random_objects::<f32>(7, 80, 5.0, 1, kind);
+    let plain_objects = random_objects::<f32>(7, 80, 5.0, 1, AccelKind::None);
+    let materials = [whitted::Material::matte(Vec3::new(0.7, 0.6, 0.5))];
+    let lights = [whitted::Light::Point {
+        position: Vec3::new(4.0, -9.0, 12.0),
+        colour: Vec3::new(1.0, 1.0, 1.0),
+    }];
+    let camera = whitted::Camera::LookAt(whitted::LookAt::pinhole(
+        Vec3::new(0.0, -18.0, 6.0),
+        Vec3::new(0.0, 0.0, 0.0),
+        Vec3::new(0.0, 0.0, 1.0),
+        50.0,
+    ));
+    let ambient = Vec3::new(0.1, 0.1, 0.1);
+    let render = |world: whitted::World<'_, f32>| -> Vec<Rgb8> {
+        let settings = whitted::Settings::new(40, 40);
+        let r = whitted::Renderer::new(&world, &settings).unwrap();
+        let mut out = Vec::new();
+        let mut row = [Rgb8::default(); 40];
+        r.render(
+            &mut row,
+            &mut cardray::FnSink(|_y: u32, px: &[Rgb8]| {
+                out.extend_from_slice(px);
+                Ok::<(), core::convert::Infallible>(())
+            }),
+        )
+        .unwrap();
+        out
+    };
+    let plain = render(whitted::World::new(
+        &plain_objects,
+        &materials,
+        &lights,
+        camera,
+        ambient,
+        Vec3::ZERO,
+    ));
+    let accel = build(kind, &boxes(&objects));
+    let fast = render(
+        whitted::World::new(&objects, &materials, &lights, camera, ambient, Vec3::ZERO)
+            .with_accel(accel),
+    );
+    assert!(
+        plain.iter().any(|p| *p != plain[0]),
+        "the test picture shows something"
+    );
+    assert_eq!(plain, fast, "{} changed the picture", kind.name());
+}
