@@ -25,8 +25,10 @@
 
 use std::path::{Path, PathBuf};
 
+use cardray::accel::AccelKind;
 use cardray::output::Difference;
 use cardray::{PixelRenderer, Real, Rgb8, whitted};
+use cardray_host::accel::Choice;
 use cardray_host::parallel::{Threads, render_pixels};
 use cardray_host::scene_file::{self, AnyScene, WorldFile};
 
@@ -85,7 +87,17 @@ fn render<R: Real + Sync>(
     settings: &whitted::Settings,
     threads: Threads,
 ) -> Vec<u8> {
-    file.data::<R>().with_world(|world| {
+    render_with::<R>(file, settings, threads, Choice::Kind(AccelKind::None))
+}
+
+/// The picture as RGB bytes, with the acceleration structure `accel`.
+fn render_with<R: Real + Sync>(
+    file: &WorldFile,
+    settings: &whitted::Settings,
+    threads: Threads,
+    accel: Choice,
+) -> Vec<u8> {
+    file.data::<R>().with_world(accel, |world, _| {
         let renderer = whitted::Renderer::new(world, settings).expect("the scene renders");
         let (pixels, stats) = render_pixels(&renderer, threads);
         assert_eq!(stats.pixels, u64::from(settings.width * settings.height));
@@ -212,6 +224,34 @@ fn every_lecture_example_has_a_golden_test() {
 }
 
 /// Threads 1, 2, 3 and the reverse pixel order give the same bytes, for every scene.
+/// Every acceleration structure gives linear search's bytes on every example scene, in
+/// `f64` and `f32` (`cardray::accel`: same object, same `t`, same tie rule).
+#[test]
+fn same_bytes_for_every_acceleration_structure() {
+    for name in SCENES {
+        let file = load(name);
+        let mut settings = small(&file);
+        settings.width = 48;
+        settings.height = settings.height.min(48);
+        let threads = Threads::Count(2);
+        let plain64 = render::<f64>(&file, &settings, threads);
+        let plain32 = render::<f32>(&file, &settings, threads);
+        for kind in AccelKind::ALL {
+            let accel = Choice::Kind(kind);
+            assert!(
+                render_with::<f64>(&file, &settings, threads, accel) == plain64,
+                "{name}: --accel {} changes the f64 picture",
+                kind.name()
+            );
+            assert!(
+                render_with::<f32>(&file, &settings, threads, accel) == plain32,
+                "{name}: --accel {} changes the f32 picture",
+                kind.name()
+            );
+        }
+    }
+}
+
 #[test]
 fn same_bytes_for_any_thread_count_and_order() {
     for name in SCENES {
@@ -227,7 +267,7 @@ fn same_bytes_for_any_thread_count_and_order() {
                 "{name}: {n} threads differ from 1"
             );
         }
-        let reversed = file.data::<f64>().with_world(|world| {
+        let reversed = file.data::<f64>().with_world(Choice::Auto, |world, _| {
             let renderer = whitted::Renderer::new(world, &settings).unwrap();
             let (w, h) = (renderer.width(), renderer.height());
             let mut pixels = vec![Rgb8::default(); (w * h) as usize];

@@ -13,6 +13,7 @@ use cardray::{MAX_DEPTH, Vec3, geom, whitted};
 use super::{
     BakeChoices, BakeJob, Head, Tail, vec_literal, write_head, write_static_array, write_tail,
 };
+use crate::accel::Choice;
 use crate::formats::{Format, HostReal, Maths, with_format};
 use crate::scene_file::{
     DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, ObjectSpec, SceneFileError, ShapeSpec,
@@ -171,6 +172,9 @@ pub fn bake_world(file: &WorldFile, options: &WorldBakeOptions) -> Result<String
     with_format(options.real, options.math, BakeJob::World(file, options))
 }
 
+/// Checking a scene needs no structure.
+const LINEAR: Choice = Choice::Kind(cardray::accel::AccelKind::None);
+
 /// The lecture scene of `file` in `R`.
 pub(super) fn world_as<R: HostReal>(
     file: &WorldFile,
@@ -178,8 +182,10 @@ pub(super) fn world_as<R: HostReal>(
 ) -> Result<String, SceneFileError> {
     let data = file.data::<R>();
     let settings = options.settings;
-    data.with_world(|world| whitted::Renderer::new(world, &settings).map(|_| ()))
-        .map_err(|e| file.locate(&e))?;
+    data.with_world(LINEAR, |world, _| {
+        whitted::Renderer::new(world, &settings).map(|_| ())
+    })
+    .map_err(|e| file.locate(&e))?;
 
     let sampling_args = match settings.sampling {
         whitted::Sampling::Centre => " --sampling centre".to_owned(),

@@ -6,11 +6,13 @@
 //! - [`formats`] turns `--real` and `--math` into the core's number types.
 //! - [`render`] renders a loaded scene of either renderer in any of them; [`parallel`]
 //!   renders rows on every core, [`output`] writes pictures and other files atomically.
+//! - [`accel`] builds acceleration structures into owned arrays and picks one for `auto`.
 //! - [`bake`] turns a scene file into Rust source (statics) for firmware.
 //! - [`analyze`] reports what a scene needs and what firmware can drop (`cardray analyze`).
 //! - [`chart`] measures speed against accuracy per number format and maths (`cardray chart`),
 //!   on the host and with [`qemu`] on emulated boards.
 
+pub mod accel;
 pub mod analyze;
 pub mod bake;
 pub mod chart;

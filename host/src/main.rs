@@ -5,12 +5,13 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use cardray::{MAX_DEPTH, MAX_SIDE, minray};
+use cardray_host::accel::Choice;
 use cardray_host::analyze;
 use cardray_host::bake::SamplingChoice;
 use cardray_host::formats::{self, Format, Maths};
 use cardray_host::output::{PictureFormat, refuse_output_over_input};
 use cardray_host::parallel::Threads;
-use cardray_host::render::{Job, MinraySettings};
+use cardray_host::render::{Built, Job, MinraySettings};
 use cardray_host::scene_file::{self, AnyScene};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
@@ -129,12 +130,26 @@ struct RenderArgs {
     /// Threads to render with (default: one per core); the picture does not depend on it.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
     threads: Option<u32>,
+    /// Lecture scenes: the acceleration structure over the objects and inside each mesh
+    /// (overrides `[render] accel`; default `auto`). Every choice gives the same bytes.
+    #[arg(long, value_name = "KIND", value_parser = parse_accel)]
+    accel: Option<Choice>,
     /// Write plain-text P3 instead of binary P6 (`.ppm` only).
     #[arg(long)]
     ascii: bool,
     /// Print nothing on success.
     #[arg(short, long)]
     quiet: bool,
+}
+
+/// `--accel KIND`: one of [`Choice::NAMES`].
+fn parse_accel(name: &str) -> Result<Choice, String> {
+    Choice::from_name(name).ok_or_else(|| {
+        format!(
+            "unknown acceleration structure `{name}`, expected one of: {}",
+            Choice::NAMES.join(", ")
+        )
+    })
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -229,7 +244,9 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
         },
     };
     let (_, chosen) = job.to_file((args.real, args.math), &args.output, format, threads(args))?;
-    let chosen = chosen.expect("a minray render names its hit strategy");
+    let Built::Minray(chosen) = chosen else {
+        return Err("internal error: a minray render did not name its hit strategy".to_owned());
+    };
     // f64's default arithmetic is the original's, for byte identity; far away it acnes.
     let far = (strategy.is_none() && chosen == minray::HitStrategy::Original)
         .then(|| analyze::original_arithmetic_acne_reach(&file))

@@ -10,10 +10,11 @@ use std::path::Path;
 
 use cardray::{PixelRenderer, RenderError, RenderStats, SceneError, Vec3, minray, whitted};
 
+use crate::accel::Choice;
 use crate::formats::{Format, HostReal, InFormat, Maths, with_format};
 use crate::output::{AtomicPicture, PictureFormat};
 use crate::parallel::{self, Threads};
-use crate::scene_file::{SceneFile, WorldFile};
+use crate::scene_file::{BuildReport, SceneFile, WorldFile};
 
 /// A renderer of either kind, in some number format.
 pub type AnyRenderer<'r> = &'r (dyn PixelRenderer + Sync);
@@ -34,7 +35,18 @@ pub enum Job<'a> {
         file: &'a WorldFile,
         /// Picture size, depth, sampling and seed.
         settings: whitted::Settings,
+        /// The acceleration structure (`--accel`, else `[render] accel`).
+        accel: Choice,
     },
+}
+
+/// What a renderer was built with, beside the pixels: for the summary line and reports.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Built {
+    /// A minray scene and the hit strategy it uses.
+    Minray(minray::HitStrategy),
+    /// A lecture scene and the structures built over it.
+    World(BuildReport),
 }
 
 /// [`minray::Settings`] with the hit strategy left to the number format when `None`.
@@ -68,14 +80,14 @@ impl MinraySettings {
 }
 
 impl Job<'_> {
-    /// Builds the renderer in `format` and `maths` and calls `then` with it and, for minray
-    /// scenes, the hit strategy it uses. `Err` is the core's refusal of the scene or
+    /// Builds the renderer in `format` and `maths` and calls `then` with it and what it
+    /// was built with (minray's hit strategy, the lecture scene's structures). `Err` is the core's refusal of the scene or
     /// settings (a format that cannot hold the scene's range, say).
     pub fn with_renderer<T>(
         &self,
         format: Format,
         maths: Maths,
-        then: impl FnOnce(AnyRenderer<'_>, Option<minray::HitStrategy>) -> T,
+        then: impl FnOnce(AnyRenderer<'_>, &Built) -> T,
     ) -> Result<T, SceneError> {
         with_format(
             format,
@@ -96,9 +108,9 @@ impl Job<'_> {
         path: &Path,
         picture: PictureFormat,
         threads: Threads,
-    ) -> Result<(RenderStats, Option<minray::HitStrategy>), String> {
+    ) -> Result<(RenderStats, Built), String> {
         let (width, height) = self.size();
-        self.with_renderer(format, maths, |renderer, strategy| {
+        self.with_renderer(format, maths, |renderer, built| {
             let mut file =
                 AtomicPicture::create(path, picture, width, height).map_err(|e| e.to_string())?;
             let stats = parallel::render(renderer, threads, file.sink()).map_err(|e| match e {
@@ -108,7 +120,7 @@ impl Job<'_> {
                 }
             })?;
             file.commit().map_err(|e| e.to_string())?;
-            Ok((stats, strategy))
+            Ok((stats, built.clone()))
         })
         .map_err(|e| self.describe(&e))?
     }
@@ -155,7 +167,7 @@ struct Build<'j, 'a, F, T> {
 
 impl<F, T> InFormat for Build<'_, '_, F, T>
 where
-    F: FnOnce(AnyRenderer<'_>, Option<minray::HitStrategy>) -> T,
+    F: FnOnce(AnyRenderer<'_>, &Built) -> T,
 {
     type Output = Result<T, SceneError>;
 
@@ -168,11 +180,18 @@ where
                     minray::Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
                 let settings = settings.for_real::<R>();
                 let renderer = minray::Renderer::new(&scene, &settings)?;
-                Ok((self.then)(&renderer, Some(settings.hit_strategy)))
+                Ok((self.then)(
+                    &renderer,
+                    &Built::Minray(settings.hit_strategy),
+                ))
             }
-            Job::World { file, settings } => file.data::<R>().with_world(|world| {
+            Job::World {
+                file,
+                settings,
+                accel,
+            } => file.data::<R>().with_world(accel, |world, report| {
                 let renderer = whitted::Renderer::new(world, &settings)?;
-                Ok((self.then)(&renderer, None))
+                Ok((self.then)(&renderer, &Built::World(report.clone())))
             }),
         }
     }

@@ -4,11 +4,14 @@
 use std::time::Instant;
 
 use cardray::whitted;
+use cardray_host::accel::Choice;
 use cardray_host::bake::SamplingChoice;
 use cardray_host::formats;
 use cardray_host::output::PictureFormat;
-use cardray_host::render::Job;
-use cardray_host::scene_file::{DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, WorldFile};
+use cardray_host::render::{Built, Job};
+use cardray_host::scene_file::{
+    BuildReport, DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, WorldFile,
+};
 
 use super::RenderArgs;
 
@@ -30,8 +33,13 @@ pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> 
     let settings = settings(args, file)?;
     let threads = super::threads(args);
     let started = Instant::now();
-    let job = Job::World { file, settings };
-    let (stats, _) = job.to_file((args.real, args.math), &args.output, format, threads)?;
+    let accel = args.accel.unwrap_or(file.accel);
+    let job = Job::World {
+        file,
+        settings,
+        accel,
+    };
+    let (stats, built) = job.to_file((args.real, args.math), &args.output, format, threads)?;
     let real = formats::describe(args.real, args.math);
     if !args.quiet {
         let per_pixel = stats.samples as f64 / stats.pixels.max(1) as f64;
@@ -46,8 +54,38 @@ pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> 
             stats.samples,
             started.elapsed().as_secs_f64()
         );
+        if let Built::World(report) = &built {
+            eprintln!("cardray: {}", describe_accel(accel, report));
+        }
     }
     Ok(())
+}
+
+/// `accel bvh (auto) over 12 objects: 1.2 KiB, built in 0.1 ms`, for the summary.
+pub(crate) fn describe_accel(choice: Choice, report: &BuildReport) -> String {
+    let o = &report.objects;
+    let how = if choice == Choice::Auto {
+        " (auto)"
+    } else {
+        ""
+    };
+    let mut line = format!(
+        "accel {}{how} over {} objects: {:.1} KiB, built in {:.1} ms",
+        o.kind.name(),
+        o.primitives,
+        o.memory as f64 / 1024.0,
+        o.build_time.as_secs_f64() * 1e3
+    );
+    for m in &report.meshes {
+        line.push_str(&format!(
+            "; mesh of {} triangles: {} {:.1} KiB in {:.1} ms",
+            m.primitives,
+            m.kind.name(),
+            m.memory as f64 / 1024.0,
+            m.build_time.as_secs_f64() * 1e3
+        ));
+    }
+    line
 }
 
 /// Refuses the options that only lecture scenes take, for a minray scene.
@@ -57,6 +95,11 @@ pub(crate) fn refuse_lecture_options(args: &RenderArgs) -> Result<(), String> {
         (args.samples.is_some(), "--samples"),
         (args.threshold.is_some(), "--threshold"),
         (args.seed.is_some(), "--seed"),
+        (
+            args.accel
+                .is_some_and(|a| a != Choice::Kind(cardray::accel::AccelKind::None)),
+            "--accel",
+        ),
     ] {
         if given {
             return Err(format!(

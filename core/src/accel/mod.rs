@@ -228,6 +228,11 @@ pub enum BuildError {
     },
     /// More primitives than a `u32` index holds.
     TooManyPrimitives,
+    /// This structure is not compiled in (its `accel-*` feature is off).
+    Unsupported {
+        /// The structure's name.
+        kind: &'static str,
+    },
 }
 
 impl core::fmt::Display for BuildError {
@@ -240,6 +245,7 @@ impl core::fmt::Display for BuildError {
                 )
             }
             Self::TooManyPrimitives => f.write_str("more primitives than a u32 index holds"),
+            Self::Unsupported { kind } => write!(f, "the {kind} structure is not built in"),
         }
     }
 }

@@ -121,6 +121,7 @@ impl<'a> ChartScene<'a> {
                     sampling: config.sampling,
                     seed: file.settings.seed,
                 },
+                accel: file.accel,
             },
         }
     }

@@ -22,9 +22,9 @@ use cardray::SceneError;
 
 pub use minray::{SceneFile, parse_minray_header, parse_toml};
 pub use whitted::{
-    DEFAULT_AOV, DEFAULT_DEPTH, DEFAULT_FOV, DEFAULT_LIGHT_SAMPLES, DEFAULT_MAX_DEPTH,
+    BuildReport, DEFAULT_AOV, DEFAULT_DEPTH, DEFAULT_FOV, DEFAULT_LIGHT_SAMPLES, DEFAULT_MAX_DEPTH,
     DEFAULT_SAMPLES, DEFAULT_SHININESS, DEFAULT_SIZE, DEFAULT_THRESHOLD, NamedMaterial, ObjectSpec,
-    ShapeSpec, WorldData, WorldFile, light_kind, parse_world_toml,
+    ShapeSpec, StructureReport, WorldData, WorldFile, light_kind, parse_world_toml,
 };
 
 /// Why a scene file could not be read: the file, the line (1-based) when one is known, and

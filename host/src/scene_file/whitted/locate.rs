@@ -1,8 +1,10 @@
 //! Where in a lecture scene a core error is: [`WorldFile::locate`] and the lines it reads.
 
+use cardray::accel::AccelKind;
 use cardray::{SceneError, whitted};
 
 use super::{WorldFile, light_kind};
+use crate::accel::Choice;
 use crate::scene_file::{SceneFileError, size_line};
 
 impl WorldFile {
@@ -172,7 +174,9 @@ impl WorldFile {
     pub(super) fn checked(self) -> Result<Self, SceneFileError> {
         let result = self
             .data::<f64>()
-            .with_world(|world| whitted::Renderer::new(world, &self.settings).map(|_| ()));
+            .with_world(Choice::Kind(AccelKind::None), |world, _| {
+                whitted::Renderer::new(world, &self.settings).map(|_| ())
+            });
         match result {
             Ok(()) => Ok(self),
             Err(e) => Err(self.locate(&e)),

@@ -22,6 +22,7 @@ use cardray::shapes::{
 };
 use cardray::{Real, Vec3, geom, whitted};
 
+use crate::accel::{Built, Choice};
 use crate::shape_kinds::SHAPE_KINDS;
 use locate::WorldLines;
 pub use reader::parse_world_toml;
@@ -53,6 +54,8 @@ pub struct WorldFile {
     pub path: PathBuf,
     /// Picture size, depth, sampling and seed (defaults a command line may override).
     pub settings: whitted::Settings,
+    /// `[render] accel` (default `auto`; `--accel` overrides it).
+    pub accel: Choice,
     /// The camera.
     pub camera: whitted::Camera<f64>,
     /// The ambient light.
@@ -244,9 +247,13 @@ pub struct WorldData<R> {
 }
 
 impl<R: Real> WorldData<R> {
-    /// Builds the objects (polygons borrowing [`Self::vertex_arrays`]) and calls `f` with
-    /// the world.
-    pub fn with_world<T>(&self, f: impl FnOnce(&whitted::World<'_, R>) -> T) -> T {
+    /// Builds the objects (polygons borrowing [`Self::vertex_arrays`]) and the structure
+    /// `accel` resolves to over them, and calls `f` with the world and what was built.
+    pub fn with_world<T>(
+        &self,
+        accel: Choice,
+        f: impl FnOnce(&whitted::World<'_, R>, &BuildReport) -> T,
+    ) -> T {
         let objects: Vec<whitted::Object<'_, R>> = self
             .objects
             .iter()
@@ -256,6 +263,15 @@ impl<R: Real> WorldData<R> {
                 material: o.material,
             })
             .collect();
+        let boxes: Vec<_> = objects.iter().map(whitted::Object::bounds).collect();
+        let bounded = boxes.iter().flatten().count();
+        let kind = accel.resolve(bounded);
+        // A structure that is not compiled in falls back to linear search: the same bytes.
+        let built = Built::build(kind, &boxes).unwrap_or_else(|_| Built::none());
+        let report = BuildReport {
+            objects: built_report(&built, objects.len()),
+            meshes: Vec::new(),
+        };
         let world = whitted::World::new(
             &objects,
             &self.materials,
@@ -263,8 +279,40 @@ impl<R: Real> WorldData<R> {
             self.camera,
             self.ambient,
             self.background,
-        );
-        f(&world)
+        )
+        .with_accel(built.accel());
+        f(&world, &report)
+    }
+}
+
+/// What [`WorldData::with_world`] built, for the render summary and `cardray analyze`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BuildReport {
+    /// The structure over the world's objects.
+    pub objects: StructureReport,
+    /// The structure inside each mesh, in object order.
+    pub meshes: Vec<StructureReport>,
+}
+
+/// One built structure: its kind, size, memory and build time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StructureReport {
+    /// The structure.
+    pub kind: cardray::accel::AccelKind,
+    /// Primitives it is over (bounded and unbounded).
+    pub primitives: usize,
+    /// Bytes of nodes and indices.
+    pub memory: usize,
+    /// Build time.
+    pub build_time: std::time::Duration,
+}
+
+fn built_report<R: Real>(built: &Built<R>, primitives: usize) -> StructureReport {
+    StructureReport {
+        kind: built.kind(),
+        primitives,
+        memory: built.memory(),
+        build_time: built.build_time,
     }
 }
 

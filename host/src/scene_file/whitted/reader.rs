@@ -17,6 +17,7 @@ use super::{
     DEFAULT_SAMPLES, DEFAULT_SHININESS, DEFAULT_SIZE, DEFAULT_THRESHOLD, NamedMaterial, ObjectSpec,
     ShapeSpec, WorldFile,
 };
+use crate::accel::Choice;
 use crate::scene_file::SceneFileError;
 use crate::scene_file::toml_common::{Model, Num, NumberRows, Numbers, Reader, probe, toml_error};
 use crate::shape_kinds::{SHAPE_KINDS, shape_kind};
@@ -52,7 +53,8 @@ pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileE
         }
         None => Vec3::new(0.0, 0.0, 0.0),
     };
-    let settings = r.render(doc.render.as_ref(), &mut lines)?;
+    let mut accel = Choice::Auto;
+    let settings = r.render(doc.render.as_ref(), &mut lines, &mut accel)?;
     let camera = r.camera(doc.camera.as_ref(), &mut lines)?;
 
     let mut materials: Vec<NamedMaterial> = Vec::with_capacity(doc.material.len());
@@ -92,6 +94,7 @@ pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileE
     WorldFile {
         path: path.to_path_buf(),
         settings,
+        accel,
         camera,
         ambient,
         background,
@@ -161,6 +164,7 @@ impl Reader<'_> {
         &self,
         render: Option<&RenderTable>,
         lines: &mut WorldLines,
+        accel: &mut Choice,
     ) -> Result<whitted::Settings, SceneFileError> {
         let mut settings = whitted::Settings::new(DEFAULT_SIZE, DEFAULT_SIZE);
         settings.depth = DEFAULT_DEPTH;
@@ -178,6 +182,19 @@ impl Reader<'_> {
         }
         if let Some(s) = &t.seed {
             settings.seed = *s.get_ref();
+        }
+        if let Some(a) = &t.accel {
+            let name = a.get_ref().as_str();
+            *accel = Choice::from_name(name).ok_or_else(|| {
+                self.fail(
+                    self.line(a),
+                    format!(
+                        "render, accel: unknown acceleration structure `{name}`, expected one \
+                         of {}",
+                        Choice::NAMES.map(|n| format!("\"{n}\"")).join(", ")
+                    ),
+                )
+            })?;
         }
         lines.sampling = t.sampling.as_ref().map(|s| self.line(s));
         lines.samples = t.samples.as_ref().map(|s| self.line(s));

@@ -52,6 +52,7 @@ pub(super) struct RenderTable {
     pub(super) threshold: Option<Num>,
     pub(super) max_depth: Option<Spanned<u32>>,
     pub(super) seed: Option<Spanned<u64>>,
+    pub(super) accel: Option<Text>,
 }
 
 #[derive(Deserialize)]

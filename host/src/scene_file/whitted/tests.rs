@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use crate::accel::Choice;
 use cardray::shapes::{Extent, FillRule};
 use cardray::{SceneError, Vec3, whitted};
 
@@ -232,8 +233,14 @@ material = "glass"
     assert_eq!(w.vertex_arrays[0].len(), 4);
     // f32 data builds a world that validates too.
     let data = w.data::<f32>();
-    assert_eq!(data.with_world(|world| world.validate()), Ok(()));
-    assert_eq!(data.with_world(|world| world.objects.len()), 7);
+    assert_eq!(
+        data.with_world(Choice::Auto, |world, _| world.validate()),
+        Ok(())
+    );
+    assert_eq!(
+        data.with_world(Choice::Auto, |world, _| world.objects.len()),
+        7
+    );
 }
 
 #[test]

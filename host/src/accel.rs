@@ -1,0 +1,149 @@
+//! Acceleration structures on the host: the core's builders run into `Vec`s this module
+//! owns ([`Built`]), and `--accel auto` chooses one by a cost model ([`Choice`]).
+//!
+//! The core builds into buffers its caller provides; here the caller is the heap. A
+//! [`Built`] lends the core's [`Accel`] (which borrows its arrays) for as long as it lives.
+
+use std::time::{Duration, Instant};
+
+use cardray::Real;
+use cardray::Vec3;
+use cardray::accel::{self, Accel, AccelKind, BuildError, Structure};
+use cardray::geom::Aabb;
+
+/// `--accel` and `[render] accel`: a structure, or `auto`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Choice {
+    /// Let [`Choice::resolve`] pick.
+    #[default]
+    Auto,
+    /// This structure.
+    Kind(AccelKind),
+}
+
+/// Below this many bounded primitives `auto` keeps linear search: the measured crossover
+/// (`docs/acceleration.md`) where a structure's traversal costs as much as the tests it
+/// saves.
+pub const AUTO_MIN_PRIMITIVES: usize = 8;
+
+impl Choice {
+    /// Every name `--accel` takes, `auto` first.
+    pub const NAMES: [&'static str; 7] = ["auto", "none", "bvh", "grid", "bsp", "kd", "bih"];
+
+    /// The choice a name spells.
+    pub fn from_name(name: &str) -> Option<Self> {
+        if name == "auto" {
+            return Some(Self::Auto);
+        }
+        AccelKind::from_name(name).map(Self::Kind)
+    }
+
+    /// The name, as `--accel` spells it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::Kind(k) => k.name(),
+        }
+    }
+
+    /// The structure to build over `bounded` primitives with boxes (the rest unbounded).
+    ///
+    /// `auto`'s cost model: with `n` bounded primitives linear search costs `n` tests a
+    /// ray, a BVH about `2 log2 n` node visits and a few tests; below
+    /// [`AUTO_MIN_PRIMITIVES`] the structure cannot win and `none` is kept (model no more
+    /// than a scene needs). Otherwise the BVH: of the six it has the best measured cost
+    /// per ray over every scene kind here (docs/acceleration.md), builds in `O(n log n)`
+    /// and needs the least memory after BIH.
+    pub fn resolve(self, bounded: usize) -> AccelKind {
+        match self {
+            Self::Kind(k) => k,
+            Self::Auto if bounded < AUTO_MIN_PRIMITIVES => AccelKind::None,
+            Self::Auto => AccelKind::Bvh,
+        }
+    }
+}
+
+/// A built structure and the arrays it borrows.
+#[derive(Debug)]
+pub struct Built<R> {
+    storage: Storage<R>,
+    unbounded: Vec<u32>,
+    /// How long the build took.
+    pub build_time: Duration,
+}
+
+#[derive(Debug)]
+enum Storage<R> {
+    None,
+    Bvh {
+        nodes: Vec<accel::BvhNode<R>>,
+        indices: Vec<u32>,
+    },
+}
+
+impl<R: Real> Built<R> {
+    /// Linear search: nothing to build.
+    pub fn none() -> Self {
+        Self {
+            storage: Storage::None,
+            unbounded: Vec::new(),
+            build_time: Duration::ZERO,
+        }
+    }
+
+    /// Builds `kind` over primitives with these boxes (`None`: unbounded, tested by every
+    /// ray).
+    pub fn build(kind: AccelKind, boxes: &[Option<Aabb<R>>]) -> Result<Self, BuildError> {
+        let started = Instant::now();
+        let mut unbounded = vec![0; boxes.len()];
+        let n = accel::unbounded_into(boxes, &mut unbounded)
+            .map(<[u32]>::len)
+            .unwrap_or(0);
+        unbounded.truncate(n);
+        let storage = match kind {
+            AccelKind::None => return Ok(Self::none()),
+            AccelKind::Bvh => {
+                let (n_nodes, n_indices) = accel::Bvh::<R>::capacity(boxes.len());
+                let mut nodes = vec![accel::BvhNode::new(Aabb::point(Vec3::ZERO), 0, 0); n_nodes];
+                let mut indices = vec![0; n_indices];
+                let (used_nodes, used_indices) = {
+                    let bvh = accel::Bvh::build(boxes, &mut nodes, &mut indices)?;
+                    (bvh.nodes.len(), bvh.indices.len())
+                };
+                nodes.truncate(used_nodes);
+                indices.truncate(used_indices);
+                Storage::Bvh { nodes, indices }
+            }
+            other => {
+                return Err(BuildError::Unsupported { kind: other.name() });
+            }
+        };
+        Ok(Self {
+            storage,
+            unbounded,
+            build_time: started.elapsed(),
+        })
+    }
+
+    /// The core's view of the structure.
+    pub fn accel(&self) -> Accel<'_, R> {
+        let structure = match &self.storage {
+            Storage::None => return Accel::NONE,
+            Storage::Bvh { nodes, indices } => Structure::Bvh(accel::Bvh::new(nodes, indices)),
+        };
+        Accel::new(structure, &self.unbounded)
+    }
+
+    /// The kind built.
+    pub fn kind(&self) -> AccelKind {
+        match self.storage {
+            Storage::None => AccelKind::None,
+            Storage::Bvh { .. } => AccelKind::Bvh,
+        }
+    }
+
+    /// Bytes of nodes and indices (the unbounded list included).
+    pub fn memory(&self) -> usize {
+        self.accel().structure.memory() + self.unbounded.len() * size_of::<u32>()
+    }
+}
