@@ -17,7 +17,7 @@ use super::material::Material;
 use super::object::Object;
 use super::sampling::PixelRng;
 use super::world::World;
-use crate::accel::{self, Accel};
+use crate::accel::{self, Accel, Structure};
 use crate::geom::{offset_point, reflect, refract};
 use crate::num::powi;
 use crate::shapes::SurfaceHit;
@@ -52,6 +52,19 @@ impl<'w, R: Real> Tracer<'w, R> {
     /// The nearest object on the ray with `0 < t`: linear search's answer (the lowest
     /// index among equally near objects), through the world's structure if it has one.
     fn nearest(&self, ray: &Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {
+        if let Structure::None = self.accel.structure {
+            // Linear search as written (what `accel::nearest` does too, in fewer
+            // instructions on a microcontroller).
+            let mut best: Option<(&'w Object<'w, R>, SurfaceHit<R>)> = None;
+            let mut t_max = self.far;
+            for object in self.objects {
+                if let Some(hit) = object.intersect(ray, R::ZERO, t_max) {
+                    t_max = hit.t;
+                    best = Some((object, hit));
+                }
+            }
+            return best;
+        }
         let objects = self.objects;
         accel::nearest(&self.accel, objects.len(), ray, self.far, |i, t_max| {
             let hit = objects.get(i)?.intersect(ray, R::ZERO, t_max)?;
