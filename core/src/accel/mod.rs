@@ -25,10 +25,12 @@
 //! Unbounded primitives (planes, infinite cylinders and cones) have no box; they sit in a
 //! short list every ray tests ([`Accel::unbounded`]).
 
+mod bounding;
 #[cfg(feature = "accel-bvh")]
 mod bvh;
 mod ray_box;
 
+pub use bounding::{BoundingKind, BoundingVolume};
 #[cfg(feature = "accel-bvh")]
 pub use bvh::{Bvh, BvhNode};
 pub use ray_box::{RayBox, padded};

@@ -65,7 +65,7 @@ impl<R: Real> RayBox<R> {
 
 /// How far a computed `t` is moved outward: 16 units of rounding at 1 plus 4 ULPs of `t`.
 #[inline]
-fn slack<R: Real>(t: R) -> R {
+pub(crate) fn slack<R: Real>(t: R) -> R {
     t.abs() * (R::ONE.ulp() * R::from_i32(16)) + t.ulp() * R::from_i32(4)
 }
 

@@ -17,7 +17,7 @@ use super::material::Material;
 use super::object::Object;
 use super::sampling::PixelRng;
 use super::world::World;
-use crate::accel::{self, Accel, Structure};
+use crate::accel::{self, Accel, BoundingVolume, Structure};
 use crate::geom::{offset_point, reflect, refract};
 use crate::num::powi;
 use crate::shapes::SurfaceHit;
@@ -28,6 +28,7 @@ use crate::{Ray, Real, Vec3};
 pub(crate) struct Tracer<'w, R> {
     objects: &'w [Object<'w, R>],
     accel: Accel<'w, R>,
+    bounding: &'w [Option<BoundingVolume<R>>],
     materials: &'w [Material<R>],
     lights: &'w [Light<R>],
     ambient: Vec3<R>,
@@ -41,6 +42,7 @@ impl<'w, R: Real> Tracer<'w, R> {
         Self {
             objects: world.objects,
             accel: world.accel,
+            bounding: world.bounding,
             materials: world.materials,
             lights: world.lights,
             ambient: world.ambient,
@@ -52,7 +54,7 @@ impl<'w, R: Real> Tracer<'w, R> {
     /// The nearest object on the ray with `0 < t`: linear search's answer (the lowest
     /// index among equally near objects), through the world's structure if it has one.
     fn nearest(&self, ray: &Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {
-        if let Structure::None = self.accel.structure {
+        if let (Structure::None, []) = (self.accel.structure, self.bounding) {
             // Linear search as written (what `accel::nearest` does too, in fewer
             // instructions on a microcontroller).
             let mut best: Option<(&'w Object<'w, R>, SurfaceHit<R>)> = None;
@@ -67,6 +69,9 @@ impl<'w, R: Real> Tracer<'w, R> {
         }
         let objects = self.objects;
         accel::nearest(&self.accel, objects.len(), ray, self.far, |i, t_max| {
+            if !self.may_hit(i, ray, t_max) {
+                return None;
+            }
             let hit = objects.get(i)?.intersect(ray, R::ZERO, t_max)?;
             Some((hit.t, hit))
         })
@@ -76,10 +81,23 @@ impl<'w, R: Real> Tracer<'w, R> {
     /// Whether anything lies on the ray with `0 < t < t_max` (the cheap shadow test; the
     /// first blocker ends it).
     fn occluded(&self, ray: &Ray<R>, t_max: R) -> bool {
+        if let (Structure::None, []) = (self.accel.structure, self.bounding) {
+            return self.objects.iter().any(|o| o.hits(ray, R::ZERO, t_max));
+        }
         let objects = self.objects;
         accel::any(&self.accel, objects.len(), ray, t_max, |i| {
-            objects.get(i).is_some_and(|o| o.hits(ray, R::ZERO, t_max))
+            self.may_hit(i, ray, t_max)
+                && objects.get(i).is_some_and(|o| o.hits(ray, R::ZERO, t_max))
         })
+    }
+
+    /// Whether object `i`'s bounding volume (if it has one) lets the ray through.
+    #[inline]
+    fn may_hit(&self, i: usize, ray: &Ray<R>, t_max: R) -> bool {
+        match self.bounding.get(i) {
+            Some(Some(b)) => b.may_hit(ray, R::ZERO, t_max),
+            _ => true,
+        }
     }
 
     /// The colour seen along `ray` with `depth` levels of rays left (0 gives black).

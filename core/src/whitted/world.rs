@@ -5,7 +5,7 @@ use super::light::Light;
 use super::material::Material;
 use super::object::Object;
 use super::sampling::Sampling;
-use crate::accel::Accel;
+use crate::accel::{Accel, BoundingVolume};
 use crate::error::SceneError;
 use crate::geom::Transform;
 use crate::shapes::Shape;
@@ -58,6 +58,9 @@ pub struct World<'a, R> {
     pub background: Vec3<R>,
     /// The structure over `objects` ([`Accel::NONE`]: every ray tests every object).
     pub accel: Accel<'a, R>,
+    /// A bounding volume per object (`None` for an unbounded one), tested before it;
+    /// empty: none at all.
+    pub bounding: &'a [Option<BoundingVolume<R>>],
 }
 
 impl<'a, R> World<'a, R> {
@@ -78,6 +81,7 @@ impl<'a, R> World<'a, R> {
             ambient,
             background,
             accel: Accel::NONE,
+            bounding: &[],
         }
     }
 }
@@ -87,6 +91,12 @@ impl<'a, R: Copy> World<'a, R> {
     /// [`Object::bounds`]); the pictures are the same bytes, only sooner.
     pub const fn with_accel(self, accel: Accel<'a, R>) -> Self {
         Self { accel, ..self }
+    }
+
+    /// The same world with a bounding volume around each object (as many as objects),
+    /// tested before the object: the pictures are the same bytes.
+    pub const fn with_bounding(self, bounding: &'a [Option<BoundingVolume<R>>]) -> Self {
+        Self { bounding, ..self }
     }
 }
 
@@ -140,6 +150,21 @@ impl<R: Real> World<'_, R> {
                     count: self.materials.len(),
                 });
             }
+        }
+        if !self.bounding.is_empty() && self.bounding.len() != self.objects.len() {
+            return Err(SceneError::Invalid {
+                what: "bounding volumes",
+                index: 0,
+                reason: "there must be one per object, or none",
+            });
+        }
+        for (index, b) in self.bounding.iter().enumerate() {
+            let Some(b) = b else { continue };
+            b.validate().map_err(|reason| SceneError::Invalid {
+                what: "bounding volume",
+                index,
+                reason,
+            })?;
         }
         self.accel
             .validate(self.objects.len())

@@ -3,7 +3,7 @@
 //! buffers (a test's structures live as long as it does), and the comparison with linear
 //! search.
 
-use cardray::accel::{self, Accel, AccelKind, Structure};
+use cardray::accel::{self, Accel, AccelKind, BoundingKind, BoundingVolume, Structure};
 use cardray::geom::{Aabb, Transform};
 use cardray::shapes::{
     AaBox, Cone, Cylinder, Extent, FillRule, Mesh, Plane, Polygon, Shape, Sphere, Triangle,
@@ -331,6 +331,11 @@ fn exact_in<R: Real>(kind: AccelKind, seed: u64, count: usize) -> usize {
 /// Renders a random world with lights at 40 x 40 with and without `kind` (objects and
 /// meshes alike) and asserts the pictures are the same bytes.
 pub(crate) fn assert_same_picture(kind: AccelKind) {
+    same_picture(kind, None);
+}
+
+/// [`assert_same_picture`], with bounding volumes of `volumes` around every object too.
+pub(crate) fn same_picture(kind: AccelKind, volumes: Option<BoundingKind>) {
     let objects = random_objects::<f32>(7, 80, 5.0, 1, kind);
     let plain_objects = random_objects::<f32>(7, 80, 5.0, 1, AccelKind::None);
     let materials = [whitted::Material::matte(Vec3::new(0.7, 0.6, 0.5))];
@@ -369,13 +374,98 @@ pub(crate) fn assert_same_picture(kind: AccelKind) {
         Vec3::ZERO,
     ));
     let accel = build(kind, &boxes(&objects));
+    let around = volumes.map(|v| bounding(&objects, v)).unwrap_or_default();
     let fast = render(
         whitted::World::new(&objects, &materials, &lights, camera, ambient, Vec3::ZERO)
-            .with_accel(accel),
+            .with_accel(accel)
+            .with_bounding(&around),
     );
     assert!(
         plain.iter().any(|p| *p != plain[0]),
         "the test picture shows something"
     );
     assert_eq!(plain, fast, "{} changed the picture", kind.name());
+}
+
+/// A bounding volume of `kind` around each bounded object (`None` for the others).
+pub(crate) fn bounding<R: Real>(
+    objects: &[whitted::Object<'_, R>],
+    kind: BoundingKind,
+) -> Vec<Option<BoundingVolume<R>>> {
+    let boxes = boxes(objects);
+    let scene = accel::scene_bounds(&boxes).unwrap();
+    boxes
+        .iter()
+        .map(|b| b.map(|b| BoundingVolume::around_box(kind, &b, &scene)))
+        .collect()
+}
+
+/// Asserts that testing each object's bounding volume of `kind` first changes no answer
+/// (nearest hit and shadow test), in `f64` and `f32`; returns the tests it saved of those
+/// made.
+pub(crate) fn assert_bounding_exact(kind: BoundingKind) -> (usize, usize) {
+    let (mut saved, mut made) = (0, 0);
+    for seed in [11, 12, 13] {
+        let (s, m) = bounding_in::<f64>(kind, seed);
+        let (s32, m32) = bounding_in::<f32>(kind, seed + 50);
+        saved += s + s32;
+        made += m + m32;
+    }
+    (saved, made)
+}
+
+fn bounding_in<R: Real>(kind: BoundingKind, seed: u64) -> (usize, usize) {
+    let half = 6.0;
+    let objects = random_objects::<R>(seed, 60, half, 1, AccelKind::None);
+    let volumes = bounding(&objects, kind);
+    let rays = rays::<R>(seed ^ 0x77, &objects, 150, half);
+    let (mut saved, mut made) = (0, 0);
+    for (k, ray) in rays.iter().enumerate() {
+        let linear = answer(&Accel::NONE, &objects, ray);
+        let culled = accel::nearest(
+            &Accel::NONE,
+            objects.len(),
+            ray,
+            R::from_f64(f64::INFINITY),
+            |i, t_max| {
+                made += 1;
+                if let Some(b) = &volumes[i]
+                    && !b.may_hit(ray, R::ZERO, t_max)
+                {
+                    saved += 1;
+                    return None;
+                }
+                let hit = objects[i].intersect(ray, R::ZERO, t_max)?;
+                Some((hit.t, hit))
+            },
+        )
+        .map(|(i, t, hit)| {
+            let n = hit.normal.to_f64();
+            let g = hit.geometric_normal.to_f64();
+            (
+                i,
+                t.to_f64().to_bits(),
+                [n.x, n.y, n.z, g.x, g.y, g.z].map(f64::to_bits),
+            )
+        });
+        assert_eq!(
+            culled,
+            linear,
+            "{} bounding volumes change ray {k} ({})",
+            kind.name(),
+            R::NAME
+        );
+        for (i, o) in objects.iter().enumerate().filter(|_| k % 5 == 0) {
+            if let Some(b) = &volumes[i]
+                && o.hits(ray, R::ZERO, R::from_f64(1e30))
+            {
+                assert!(
+                    b.may_hit(ray, R::ZERO, R::from_f64(1e30)),
+                    "{} volume of object {i} rejects a ray that hits it",
+                    kind.name()
+                );
+            }
+        }
+    }
+    (saved, made)
 }
