@@ -123,6 +123,7 @@ impl<R: Real> Structure<'_, R> {
     /// possibly more than once), culling by the distance each call returns. For
     /// [`Structure::None`] it calls nothing: the caller searches linearly.
     #[inline]
+    #[cfg_attr(not(feature = "accel-bvh"), allow(unused_variables))]
     pub fn traverse(
         &self,
         ray: &RayBox<R>,
@@ -139,6 +140,7 @@ impl<R: Real> Structure<'_, R> {
 
     /// Checks that every index is below `count` and the nodes form a tree a traversal
     /// finishes (children after their parent).
+    #[cfg_attr(not(feature = "accel-bvh"), allow(unused_variables))]
     pub fn validate(&self, count: usize) -> Result<(), &'static str> {
         match self {
             Self::None => Ok(()),
