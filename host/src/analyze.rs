@@ -13,11 +13,13 @@ use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use cardray::accel::AccelKind;
 use cardray::output::Difference;
 use cardray::shapes::FillRule;
 use cardray::{Rgb8, whitted};
 use clap::Args;
 
+use crate::accel::{AUTO_MIN_PRIMITIVES, Choice};
 use crate::chart::{ChartScene, Config, ImageError, measure};
 use crate::formats::{Format, Maths};
 use crate::parallel::{self, Threads};
@@ -752,7 +754,91 @@ pub fn run(args: &AnalyzeArgs) -> Result<(), String> {
         .filter_map(|t| parse_footprint(&text, t))
         .collect();
     print!("{}", report(&args.scene, &req, &checks, args, &stack));
+    print!("{}", acceleration(scene));
     Ok(())
+}
+
+/// The acceleration section: what `--accel auto` picks for the scene and why, and what
+/// each structure would cost to build and hold (in `f64`, on this machine).
+pub fn acceleration(scene: ChartScene<'_>) -> String {
+    let mut s = String::from(
+        "
+acceleration:
+",
+    );
+    let ChartScene::World(file) = scene else {
+        s.push_str(
+            "  none: minray's renderer searches its spheres linearly (the listing's sky \
+             counts a missed sphere as hit about 10000 away, which no box can cull)\n",
+        );
+        return s;
+    };
+    let data = file.data::<f64>();
+    let chosen = data.with_world(file.accel, |_, report| report.clone());
+    let o = &chosen.objects;
+    let bounded = file
+        .data::<f64>()
+        .with_world(Choice::Kind(AccelKind::None), |world, _| {
+            world
+                .objects
+                .iter()
+                .filter(|o| o.bounds().is_some())
+                .count()
+        });
+    let why = match file.accel {
+        Choice::Auto if o.kind == AccelKind::None => format!(
+            "auto: {bounded} bounded objects, fewer than {AUTO_MIN_PRIMITIVES}: a structure \
+             would cost more than it saves"
+        ),
+        Choice::Auto => format!("auto: {bounded} bounded objects, at least {AUTO_MIN_PRIMITIVES}"),
+        Choice::Kind(_) => "the scene's [render] accel".to_owned(),
+    };
+    let _ = writeln!(
+        s,
+        "  choice: {} ({why}); {} KiB, built in {:.2} ms",
+        o.kind.name(),
+        kib(o.memory),
+        ms(o.build_time)
+    );
+    for (k, m) in chosen.meshes.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  mesh {}: {} triangles, {}: {} KiB, built in {:.2} ms",
+            k + 1,
+            m.primitives,
+            m.kind.name(),
+            kib(m.memory),
+            ms(m.build_time)
+        );
+    }
+    let _ = writeln!(s, "  every structure (objects, then meshes):");
+    for kind in AccelKind::ALL {
+        let r = data.with_world(Choice::Kind(kind), |_, report| report.clone());
+        let memory: usize = r.objects.memory + r.meshes.iter().map(|m| m.memory).sum::<usize>();
+        let time: f64 =
+            ms(r.objects.build_time) + r.meshes.iter().map(|m| ms(m.build_time)).sum::<f64>();
+        let built = if r.objects.kind == kind {
+            ""
+        } else {
+            " (not built in: linear search)"
+        };
+        let _ = writeln!(
+            s,
+            "    {:<5} {:>9} KiB  {:>9.2} ms{built}",
+            kind.name(),
+            kib(memory),
+            time
+        );
+    }
+    s
+}
+
+fn kib(bytes: usize) -> String {
+    format!("{:.1}", bytes as f64 / 1024.0)
+}
+
+fn ms(d: std::time::Duration) -> f64 {
+    d.as_secs_f64() * 1e3
 }
 
 #[cfg(test)]
