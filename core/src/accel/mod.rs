@@ -25,10 +25,20 @@
 //! Unbounded primitives (planes, infinite cylinders and cones) have no box; they sit in a
 //! short list every ray tests ([`Accel::unbounded`]).
 
+#[cfg(feature = "accel-bih")]
+mod bih;
+#[cfg(feature = "accel-bsp")]
+mod bsp;
 #[cfg(feature = "accel-bvh")]
 mod bvh;
 mod ray_box;
 
+#[cfg(feature = "accel-bih")]
+pub use bih::{Bih, BihNode};
+#[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
+pub use bih::{LazyBih, LazyBihNode, LazyBihStats};
+#[cfg(feature = "accel-bsp")]
+pub use bsp::{Bsp, BspNode, PlaneHint};
 #[cfg(feature = "accel-bvh")]
 pub use bvh::{Bvh, BvhNode};
 pub use ray_box::{RayBox, padded};
@@ -96,6 +106,15 @@ pub enum Structure<'a, R> {
     /// A bounding volume hierarchy.
     #[cfg(feature = "accel-bvh")]
     Bvh(Bvh<'a, R>),
+    /// A binary space partition with arbitrary planes.
+    #[cfg(feature = "accel-bsp")]
+    Bsp(Bsp<'a, R>),
+    /// A bounding interval hierarchy, built eagerly.
+    #[cfg(feature = "accel-bih")]
+    Bih(Bih<'a, R>),
+    /// A bounding interval hierarchy built as rays reach its nodes, shared by threads.
+    #[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
+    LazyBih(&'a LazyBih<'a, R>),
     /// Keeps the type parameters when no structure is compiled in; never constructed.
     #[doc(hidden)]
     _Unused(PhantomData<&'a R>, core::convert::Infallible),
@@ -113,6 +132,12 @@ impl<R: Real> Structure<'_, R> {
             Self::None => AccelKind::None,
             #[cfg(feature = "accel-bvh")]
             Self::Bvh(_) => AccelKind::Bvh,
+            #[cfg(feature = "accel-bsp")]
+            Self::Bsp(_) => AccelKind::Bsp,
+            #[cfg(feature = "accel-bih")]
+            Self::Bih(_) => AccelKind::Bih,
+            #[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
+            Self::LazyBih(_) => AccelKind::Bih,
             Self::_Unused(_, never) => match *never {},
         }
     }
@@ -131,6 +156,12 @@ impl<R: Real> Structure<'_, R> {
             Self::None => ControlFlow::Continue(()),
             #[cfg(feature = "accel-bvh")]
             Self::Bvh(s) => s.traverse(ray, t_max, visit),
+            #[cfg(feature = "accel-bsp")]
+            Self::Bsp(s) => s.traverse(ray, t_max, visit),
+            #[cfg(feature = "accel-bih")]
+            Self::Bih(s) => s.traverse(ray, t_max, visit),
+            #[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
+            Self::LazyBih(s) => s.traverse(ray, t_max, visit),
             Self::_Unused(_, never) => match *never {},
         }
     }
@@ -142,6 +173,12 @@ impl<R: Real> Structure<'_, R> {
             Self::None => Ok(()),
             #[cfg(feature = "accel-bvh")]
             Self::Bvh(s) => s.validate(count),
+            #[cfg(feature = "accel-bsp")]
+            Self::Bsp(s) => s.validate(count),
+            #[cfg(feature = "accel-bih")]
+            Self::Bih(s) => s.validate(count),
+            #[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
+            Self::LazyBih(s) => s.validate(count),
             Self::_Unused(_, never) => match *never {},
         }
     }
@@ -152,6 +189,12 @@ impl<R: Real> Structure<'_, R> {
             Self::None => 0,
             #[cfg(feature = "accel-bvh")]
             Self::Bvh(s) => s.memory(),
+            #[cfg(feature = "accel-bsp")]
+            Self::Bsp(s) => s.memory(),
+            #[cfg(feature = "accel-bih")]
+            Self::Bih(s) => s.memory(),
+            #[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
+            Self::LazyBih(s) => s.memory(),
             Self::_Unused(_, never) => match *never {},
         }
     }
