@@ -15,7 +15,8 @@
 //!
 //! Depth first, one node at a time. Each node weighs these candidate planes:
 //!
-//! - the three axis planes through the median of its primitives' box centres;
+//! - on each axis, the planes through the median and the two quartiles of its primitives'
+//!   box centres (nine);
 //! - up to `HINTS` (4) planes of the primitives themselves, from the caller's per-primitive
 //!   hints (a triangle's or a polygon's own plane; `None` for other shapes), taken from
 //!   primitives spread evenly through the node's list. A plane through a primitive's own
@@ -28,8 +29,10 @@
 //! probability taken as the surface area of the box around the primitives classified to it
 //! (the box a ray must meet to reach any of them) over the node's box:
 //! `1 + (A_front n_front + A_back n_back) / A_node`, against `n` for a leaf. The cheapest
-//! candidate that sends fewer than all primitives to each side, and keeps the total of
-//! listed indices within the budget, splits the node if it is cheaper than a leaf. Nodes at
+//! candidate that sends fewer than all primitives to each side, and keeps the node's lists
+//! within its budget, splits the node if it is cheaper than a leaf (the root's budget is
+//! `DUPLICATION n`; a split shares what its children's lists leave of it between them in
+//! proportion to their sizes, so no branch of the depth-first build starves the others). Nodes at
 //! depth [`MAX_STACK`] are leaves.
 //!
 //! The scratch space is a stack of lists in the top of the index buffer: a node's list is
@@ -67,6 +70,9 @@ use crate::{Real, Vec3};
 const DUPLICATION: usize = 2;
 /// Primitives' own planes a node weighs, at most.
 const HINTS: usize = 4;
+/// Axis planes a node weighs: each axis at the lower quartile, the median and the upper
+/// quartile of the box centres.
+const AXIS_PLANES: usize = 9;
 /// The cost estimate's price of one traversal step, in primitive tests.
 const TRAVERSAL_COST: f64 = 1.0;
 /// The build's stack of pending nodes.
@@ -205,20 +211,21 @@ impl<'a, R: Real> Bsp<'a, R> {
         let mut out = 0;
         let mut used = 0;
         // Every list: finished leaves', pending nodes' and the current one's.
-        let mut listed = n;
-        // Pending nodes: (parent whose back child this is, list length, depth).
-        let mut stack = [(NONE, 0usize, 0usize); PENDING];
-        stack[0] = (NONE, n, 1);
+        // Pending nodes: (parent whose back child this is, list length, depth, budget).
+        // A node's subtree lists at most its budget; a split shares the budget left over
+        // between the children by their sizes, so the whole tree lists at most `budget`.
+        let mut stack = [(NONE, 0usize, 0usize, 0usize); PENDING];
+        stack[0] = (NONE, n, 1, budget);
         let mut sp = 1;
         while sp > 0 {
             sp -= 1;
-            let (parent, m, depth) = stack[sp];
+            let (parent, m, depth, allowed) = stack[sp];
             let k = used;
             used += 1;
             if parent != NONE {
                 nodes[parent as usize].first = k as u32;
             }
-            let room = budget - listed;
+            let room = allowed - m;
             let split = if m > 1 && depth < MAX_STACK && sp + 2 <= PENDING {
                 choose(&mut buf[top..top + m], boxes, hints, &boxed, room)
             } else {
@@ -249,10 +256,11 @@ impl<'a, R: Real> Bsp<'a, R> {
             }
             buf.copy_within(base..top, top + m - front - back);
             top = top + m - front - back;
-            listed = listed - m + front + back;
+            let spare = allowed - front - back;
+            let front_budget = front + spare * front / (front + back);
             nodes[k] = BspNode::new(normal, offset, 0, BspNode::<R>::INTERIOR);
-            stack[sp] = (k as u32, back, depth + 1);
-            stack[sp + 1] = (NONE, front, depth + 1);
+            stack[sp] = (k as u32, back, depth + 1, allowed - front_budget);
+            stack[sp + 1] = (NONE, front, depth + 1, front_budget);
             sp += 2;
         }
         let (nodes, indices): (&'a [BspNode<R>], &'a [u32]) = (nodes, indices);
@@ -422,9 +430,10 @@ fn choose<R: Real>(
         let b = boxes[i as usize].map_or(Aabb::point(Vec3::ZERO), |b| b.to_f64());
         (b.min + b.max) * 0.5
     };
-    let mut candidates: [Option<(Vec3<R>, R)>; 3 + HINTS] = [None; 3 + HINTS];
-    for (axis, slot) in candidates.iter_mut().take(3).enumerate() {
-        items.select_nth_unstable_by(m / 2, |&a, &b| {
+    let mut candidates: [Option<(Vec3<R>, R)>; AXIS_PLANES + HINTS] = [None; AXIS_PLANES + HINTS];
+    for (k, slot) in candidates.iter_mut().take(AXIS_PLANES).enumerate() {
+        let (axis, nth) = (k % 3, (k / 3 + 1) * m / 4);
+        items.select_nth_unstable_by(nth, |&a, &b| {
             centre(a)
                 .axis(axis)
                 .total_cmp(&centre(b).axis(axis))
@@ -435,15 +444,16 @@ fn choose<R: Real>(
             Vec3::new(R::ZERO, R::ONE, R::ZERO),
             Vec3::new(R::ZERO, R::ZERO, R::ONE),
         ];
-        *slot = Some((unit[axis], R::from_f64(centre(items[m / 2]).axis(axis))));
+        *slot = Some((unit[axis], R::from_f64(centre(items[nth]).axis(axis))));
     }
-    for (h, slot) in candidates.iter_mut().skip(3).enumerate() {
-        let i = items[h * m / HINTS];
-        if let Some(Some((n, d))) = hints.get(i as usize)
-            && plane_ok(*n, *d)
-        {
-            *slot = Some((*n, *d));
-        }
+    // The first usable hint in each of HINTS equal stretches of the list.
+    for (h, slot) in candidates.iter_mut().skip(AXIS_PLANES).enumerate() {
+        *slot = items[h * m / HINTS..(h + 1) * m / HINTS]
+            .iter()
+            .find_map(|&i| {
+                let hint = hints.get(i as usize).copied().flatten();
+                hint.filter(|&(n, d)| plane_ok(n, d))
+            });
     }
     let mut node_box = None;
     for &i in items.iter() {

@@ -4,4 +4,6 @@
 
 mod support;
 
+mod bih;
+mod bsp;
 mod bvh;

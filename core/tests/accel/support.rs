@@ -63,6 +63,21 @@ pub(crate) fn build<R: Real>(kind: AccelKind, boxes: &[Option<Aabb<R>>]) -> Acce
             let indices = Box::leak(vec![0u32; indices].into_boxed_slice());
             Structure::Bvh(accel::Bvh::build(boxes, nodes, indices).unwrap())
         }
+        AccelKind::Bsp => {
+            let (nodes, indices) = accel::Bsp::<R>::capacity(boxes.len());
+            let nodes = Box::leak(
+                vec![accel::BspNode::new(Vec3::ZERO, R::ZERO, 0, 0); nodes].into_boxed_slice(),
+            );
+            let indices = Box::leak(vec![0u32; indices].into_boxed_slice());
+            Structure::Bsp(accel::Bsp::build(boxes, &[], nodes, indices).unwrap())
+        }
+        AccelKind::Bih => {
+            let (nodes, indices) = accel::Bih::<R>::capacity(boxes.len());
+            let nodes =
+                Box::leak(vec![accel::BihNode::new([R::ZERO; 2], 0, 0); nodes].into_boxed_slice());
+            let indices = Box::leak(vec![0u32; indices].into_boxed_slice());
+            Structure::Bih(accel::Bih::build(boxes, nodes, indices).unwrap())
+        }
         other => panic!("{} is not built by the test support yet", other.name()),
     };
     Accel::new(structure, unbounded)
@@ -254,9 +269,9 @@ pub(crate) fn rays<R: Real>(
 
 /// What linear search and the structure answer for one ray: the object, the bits of `t`,
 /// and the normals.
-type Answer = Option<(usize, u64, [u64; 6])>;
+pub(crate) type Answer = Option<(usize, u64, [u64; 6])>;
 
-fn answer<R: Real>(
+pub(crate) fn answer<R: Real>(
     accel: &Accel<'_, R>,
     objects: &[whitted::Object<'_, R>],
     ray: &Ray<R>,
@@ -378,4 +393,175 @@ pub(crate) fn assert_same_picture(kind: AccelKind) {
         "the test picture shows something"
     );
     assert_eq!(plain, fast, "{} changed the picture", kind.name());
+}
+
+/// Asserts `accel` answers every ray of `rays` as linear search does over `objects`: the
+/// nearest hit (object, `t` to the bit, normals) and the shadow answer to three `t_max`.
+pub(crate) fn assert_answers<R: Real>(
+    name: &str,
+    accel: &Accel<'_, R>,
+    objects: &[whitted::Object<'_, R>],
+    rays: &[Ray<R>],
+) {
+    accel.validate(objects.len()).unwrap();
+    for (k, ray) in rays.iter().enumerate() {
+        let linear = answer(&Accel::NONE, objects, ray);
+        assert_eq!(
+            answer(accel, objects, ray),
+            linear,
+            "{name} ({}) differs from linear search on ray {k} {ray:?}",
+            R::NAME
+        );
+        for t_max in [0.5, 3.0, 1e30] {
+            let t_max = R::from_f64(t_max);
+            let any = |a: &Accel<'_, R>| {
+                accel::any(a, objects.len(), ray, t_max, |i| {
+                    objects[i].hits(ray, R::ZERO, t_max)
+                })
+            };
+            assert_eq!(
+                any(accel),
+                any(&Accel::NONE),
+                "{name} shadow answer differs on ray {k}"
+            );
+        }
+    }
+}
+
+/// `p` with its `axis` component replaced by `value`.
+pub(crate) fn with_axis<R: Real>(p: Vec3<R>, axis: usize, value: R) -> Vec3<R> {
+    match axis {
+        0 => Vec3::new(value, p.y, p.z),
+        1 => Vec3::new(p.x, value, p.z),
+        _ => Vec3::new(p.x, p.y, value),
+    }
+}
+
+/// Rays exactly in the planes `n . x = d` (for an axis normal: origin on the plane to the
+/// bit, direction without that component; otherwise as near as rounding allows), rays
+/// starting on them and crossing, and rays along the other axes inside them.
+pub(crate) fn plane_rays<R: Real>(seed: u64, planes: &[(Vec3<R>, R)], half: f64) -> Vec<Ray<R>> {
+    let mut rng = Rng(seed);
+    let mut rays = Vec::new();
+    for &(n, d) in planes {
+        let nf = n.to_f64();
+        let axis = (0..3)
+            .find(|&a| (0..3).all(|b| b == a || n.axis(b) == R::ZERO) && n.axis(a) != R::ZERO);
+        match axis {
+            Some(a) => {
+                let c = R::from_f64(d.to_f64() / nf.axis(a));
+                for _ in 0..2 {
+                    let o = with_axis(v::<R>(rng.point(half * 1.5)), a, c);
+                    let dir = with_axis(v::<R>(rng.point(1.0)), a, R::ZERO);
+                    rays.push(Ray::new(o, dir));
+                    rays.push(Ray::new(o, dir.negated()));
+                    rays.push(Ray::new(o, v(rng.point(1.0))));
+                    for b in (0..3).filter(|&b| b != a) {
+                        for s in [1, -1] {
+                            let dir = with_axis(Vec3::ZERO, b, R::from_i32(s));
+                            rays.push(Ray::new(o, dir));
+                        }
+                    }
+                }
+            }
+            None => {
+                let len2 = nf.dot(nf);
+                for _ in 0..3 {
+                    let q = rng.point(half);
+                    let p = q - nf * ((nf.dot(q) - d.to_f64()) / len2);
+                    let dir = nf.cross(rng.point(1.0));
+                    rays.push(Ray::new(v(p), v(dir)));
+                    rays.push(Ray::new(v(p), v(rng.point(1.0))));
+                }
+            }
+        }
+    }
+    rays
+}
+
+/// Axis-parallel rays (both senses) from random points, and rays starting inside objects'
+/// boxes.
+pub(crate) fn special_rays<R: Real>(
+    seed: u64,
+    objects: &[whitted::Object<'_, R>],
+    half: f64,
+) -> Vec<Ray<R>> {
+    let mut rng = Rng(seed);
+    let mut rays = Vec::new();
+    for _ in 0..40 {
+        let o = v::<R>(rng.point(half * 1.5));
+        for a in 0..3 {
+            for s in [1, -1] {
+                rays.push(Ray::new(o, with_axis(Vec3::ZERO, a, R::from_i32(s))));
+            }
+        }
+    }
+    for o in objects.iter().take(60) {
+        if let Some(b) = o.bounds() {
+            let b = b.to_f64();
+            let c = (b.min + b.max) * 0.5;
+            rays.push(Ray::new(v(c), v(rng.point(1.0))));
+            rays.push(Ray::new(v(c), Vec3::new(R::ZERO, R::ZERO, R::ONE)));
+        }
+    }
+    rays
+}
+
+/// Degenerate worlds for `kind`: nothing, only unbounded primitives, one bounded
+/// primitive, every object at one point (and many equal ones), in `f64` and `f32`, plus
+/// axis-parallel rays and rays from inside in a random world.
+pub(crate) fn assert_edge_cases(kind: AccelKind) {
+    edge_cases_in::<f64>(kind);
+    edge_cases_in::<f32>(kind);
+}
+
+fn edge_cases_in<R: Real>(kind: AccelKind) {
+    let name = kind.name();
+    let plane = whitted::Object::new(
+        Shape::Plane(Plane::new(
+            v(Vec3::new(0.0, 0.0, -3.0)),
+            v(Vec3::new(0.1, 0.0, 1.0)),
+        )),
+        0,
+    );
+    let sphere = |c: Vec3<f64>, r: f64| {
+        whitted::Object::new(Shape::Sphere(Sphere::new(v(c), R::from_f64(r))), 0)
+    };
+    let rays_for = |objects: &[whitted::Object<'_, R>], seed| {
+        let mut r = rays::<R>(seed, objects, 150, 3.0);
+        r.extend(special_rays::<R>(seed + 1, objects, 3.0));
+        r
+    };
+    let worlds: Vec<Vec<whitted::Object<'static, R>>> = vec![
+        vec![],
+        vec![plane],
+        vec![plane, sphere(Vec3::new(0.5, -0.5, 1.0), 1.0)],
+        vec![sphere(Vec3::new(0.5, -0.5, 1.0), 1.0)],
+        // Every object at one point: equal spheres (ties everywhere) and points.
+        (0..30)
+            .map(|k| {
+                sphere(
+                    Vec3::new(1.0, 1.0, 1.0),
+                    if k % 3 == 0 { 0.5 } else { 1e-3 },
+                )
+            })
+            .chain([plane])
+            .collect(),
+    ];
+    for (w, objects) in worlds.iter().enumerate() {
+        let built = build(kind, &boxes(objects));
+        let mut rs = rays_for(objects, 40 + w as u64);
+        rs.push(Ray::new(
+            v(Vec3::new(1.0, 1.0, -5.0)),
+            v(Vec3::new(0.0, 0.0, 1.0)),
+        ));
+        rs.push(Ray::new(
+            v(Vec3::new(1.0, 1.0, 1.0)),
+            v(Vec3::new(0.3, 0.2, 1.0)),
+        ));
+        assert_answers(name, &built, objects, &rs);
+    }
+    let objects = random_objects::<R>(21, 100, 5.0, 1, kind);
+    let built = build(kind, &boxes(&objects));
+    assert_answers(name, &built, &objects, &special_rays(22, &objects, 5.0));
 }
