@@ -124,10 +124,14 @@ fn lazy_bih_answers_every_ray_as_linear_search() {
 
 #[test]
 fn lazy_bih_with_a_full_pool_stays_exact() {
-    // Room for the root and one split's children, and barely more indices than the root.
-    let s = lazy_exact::<f64>(5, |n| (3, n + 8));
-    assert!(s.refused > 0 && s.nodes <= 3, "{s:?}");
-    let s = lazy_exact::<f32>(6, |n| (1, n));
+    // Nodes for two splits, indices to spare: the node pool runs out.
+    let s = lazy_exact::<f64>(5, |n| (5, 3 * n));
+    assert!(s.refused > 0 && s.splits == 2 && s.nodes == 5, "{s:?}");
+    // Nodes to spare, indices for the root and one split: the index pool runs out.
+    let s = lazy_exact::<f32>(6, |n| (2 * n, 2 * n));
+    assert!(s.refused > 0 && s.splits >= 1, "{s:?}");
+    // The root alone.
+    let s = lazy_exact::<f64>(7, |n| (1, n));
     assert!(s.refused > 0 && s.nodes == 1, "{s:?}");
 }
 
