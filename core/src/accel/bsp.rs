@@ -9,7 +9,9 @@
 //! on both sides, so indices repeat; the builder keeps the total at most
 //! `DUPLICATION` (2)` * n`, which bounds the buffers ([`Bsp::capacity`]: `4n - 1` nodes and
 //! `3n` index entries, of which the structure keeps at most `2n`; the other `n` are the
-//! build's scratch). A node is a plane and two `u32`s (40 bytes in `f64`, 24 in `f32`).
+//! build's scratch). A node is a plane and two `u32`s (40 bytes in `f64`, 24 in `f32`), so
+//! the structure costs at most `2 * 4 + (4 - 1/n) * 40`, about 168 bytes a primitive in
+//! `f64`; typical scenes use far less (every leaf holds several primitives).
 //!
 //! # Build
 //!
@@ -34,6 +36,11 @@
 //! `DUPLICATION n`; a split shares what its children's lists leave of it between them in
 //! proportion to their sizes, so no branch of the depth-first build starves the others). Nodes at
 //! depth [`MAX_STACK`] are leaves.
+//!
+//! Boxes decide sides, so a primitive's own plane wins only where it separates compact
+//! groups no axis plane does: the box of an oblique triangle always straddles planes
+//! parallel to it nearby, and the area estimate uses axis-aligned boxes. Axis planes win
+//! most nodes of ordinary scenes.
 //!
 //! The scratch space is a stack of lists in the top of the index buffer: a node's list is
 //! replaced by its two children's, and a finished leaf's list is moved down to the
