@@ -87,6 +87,9 @@ const PENDING: usize = MAX_STACK + 2;
 /// No parent (the root, or a front child, which is always the node after its parent).
 const NONE: u32 = u32::MAX;
 
+/// A plane `(n, d)`: `n . x = d`.
+type Plane<R> = (Vec3<R>, R);
+
 /// A primitive's own plane `(n, d)`, `n . x = d`, if it has one (a triangle, a polygon).
 pub type PlaneHint<R> = Option<(Vec3<R>, R)>;
 
@@ -470,7 +473,7 @@ fn choose<R: Real>(
         .as_ref()
         .map_or(0.0, half_area)
         .max(f64::MIN_POSITIVE);
-    let mut best: Option<(f64, (Vec3<R>, R), usize, usize)> = None;
+    let mut best: Option<(f64, Plane<R>, usize, usize)> = None;
     for (n, d) in candidates.into_iter().flatten() {
         let plane = (n.to_f64(), d.to_f64());
         let (mut front, mut back) = (0, 0);
