@@ -66,7 +66,8 @@
 //! - nodes come from a fixed pool (the caller's buffer), two at a time, taken by an atomic
 //!   counter. When the node pool or the index pool is full, the node stays a leaf for good:
 //!   every ray still tests all of its primitives, so answers stay exact; only speed
-//!   suffers. With several threads, which nodes win the last pool entries depends on
+//!   suffers. (A split takes its index entries before its two nodes; if the node pool is
+//!   the one that is full, those entries stay unused.) With several threads, which nodes win the last pool entries depends on
 //!   timing; the answers do not.
 //! - clip planes are stored as the index of the primitive whose padded box gives them; the
 //!   padded boxes are computed once, into a caller's buffer, when the structure is made.
