@@ -79,6 +79,16 @@ enum Storage<R> {
         nodes: Vec<accel::BvhNode<R>>,
         indices: Vec<u32>,
     },
+    Bsp {
+        nodes: Vec<accel::BspNode<R>>,
+        indices: Vec<u32>,
+        bounds: Aabb<R>,
+    },
+    Bih {
+        nodes: Vec<accel::BihNode<R>>,
+        indices: Vec<u32>,
+        bounds: Aabb<R>,
+    },
 }
 
 impl<R: Real> Built<R> {
@@ -114,6 +124,39 @@ impl<R: Real> Built<R> {
                 indices.truncate(used_indices);
                 Storage::Bvh { nodes, indices }
             }
+            AccelKind::Bsp => {
+                let (n_nodes, n_indices) = accel::Bsp::<R>::capacity(boxes.len());
+                let mut nodes = vec![accel::BspNode::new(Vec3::ZERO, R::ZERO, 0, 0); n_nodes];
+                let mut indices = vec![0; n_indices];
+                let (used_nodes, used_indices, bounds) = {
+                    let bsp = accel::Bsp::build(boxes, &[], &mut nodes, &mut indices)?;
+                    (bsp.nodes.len(), bsp.indices.len(), bsp.bounds)
+                };
+                nodes.truncate(used_nodes);
+                // The listed indices come first; the rest was the builder's scratch.
+                indices.truncate(used_indices);
+                Storage::Bsp {
+                    nodes,
+                    indices,
+                    bounds,
+                }
+            }
+            AccelKind::Bih => {
+                let (n_nodes, n_indices) = accel::Bih::<R>::capacity(boxes.len());
+                let mut nodes = vec![accel::BihNode::new([R::ZERO; 2], 0, 0); n_nodes];
+                let mut indices = vec![0; n_indices];
+                let (used_nodes, used_indices, bounds) = {
+                    let bih = accel::Bih::build(boxes, &mut nodes, &mut indices)?;
+                    (bih.nodes.len(), bih.indices.len(), bih.bounds)
+                };
+                nodes.truncate(used_nodes);
+                indices.truncate(used_indices);
+                Storage::Bih {
+                    nodes,
+                    indices,
+                    bounds,
+                }
+            }
             other => {
                 return Err(BuildError::Unsupported { kind: other.name() });
             }
@@ -130,6 +173,16 @@ impl<R: Real> Built<R> {
         let structure = match &self.storage {
             Storage::None => return Accel::NONE,
             Storage::Bvh { nodes, indices } => Structure::Bvh(accel::Bvh::new(nodes, indices)),
+            Storage::Bsp {
+                nodes,
+                indices,
+                bounds,
+            } => Structure::Bsp(accel::Bsp::new(nodes, indices, *bounds)),
+            Storage::Bih {
+                nodes,
+                indices,
+                bounds,
+            } => Structure::Bih(accel::Bih::new(nodes, indices, *bounds)),
         };
         Accel::new(structure, &self.unbounded)
     }
@@ -139,6 +192,8 @@ impl<R: Real> Built<R> {
         match self.storage {
             Storage::None => AccelKind::None,
             Storage::Bvh { .. } => AccelKind::Bvh,
+            Storage::Bsp { .. } => AccelKind::Bsp,
+            Storage::Bih { .. } => AccelKind::Bih,
         }
     }
 

@@ -4,5 +4,7 @@
 
 mod support;
 
+mod bih;
 mod bounding;
+mod bsp;
 mod bvh;
