@@ -27,10 +27,18 @@
 
 #[cfg(feature = "accel-bvh")]
 mod bvh;
+#[cfg(feature = "accel-grid")]
+mod grid;
+#[cfg(feature = "accel-kd")]
+mod kd;
 mod ray_box;
 
 #[cfg(feature = "accel-bvh")]
 pub use bvh::{Bvh, BvhNode};
+#[cfg(feature = "accel-grid")]
+pub use grid::{Grid, GridPlan};
+#[cfg(feature = "accel-kd")]
+pub use kd::{KdCapacity, KdNode, KdTree};
 pub use ray_box::{RayBox, padded};
 
 use core::marker::PhantomData;
@@ -96,6 +104,12 @@ pub enum Structure<'a, R> {
     /// A bounding volume hierarchy.
     #[cfg(feature = "accel-bvh")]
     Bvh(Bvh<'a, R>),
+    /// A uniform grid.
+    #[cfg(feature = "accel-grid")]
+    Grid(Grid<'a, R>),
+    /// A kd-tree.
+    #[cfg(feature = "accel-kd")]
+    Kd(KdTree<'a, R>),
     /// Keeps the type parameters when no structure is compiled in; never constructed.
     #[doc(hidden)]
     _Unused(PhantomData<&'a R>, core::convert::Infallible),
@@ -113,6 +127,10 @@ impl<R: Real> Structure<'_, R> {
             Self::None => AccelKind::None,
             #[cfg(feature = "accel-bvh")]
             Self::Bvh(_) => AccelKind::Bvh,
+            #[cfg(feature = "accel-grid")]
+            Self::Grid(_) => AccelKind::Grid,
+            #[cfg(feature = "accel-kd")]
+            Self::Kd(_) => AccelKind::Kd,
             Self::_Unused(_, never) => match *never {},
         }
     }
@@ -131,6 +149,10 @@ impl<R: Real> Structure<'_, R> {
             Self::None => ControlFlow::Continue(()),
             #[cfg(feature = "accel-bvh")]
             Self::Bvh(s) => s.traverse(ray, t_max, visit),
+            #[cfg(feature = "accel-grid")]
+            Self::Grid(s) => s.traverse(ray, t_max, visit),
+            #[cfg(feature = "accel-kd")]
+            Self::Kd(s) => s.traverse(ray, t_max, visit),
             Self::_Unused(_, never) => match *never {},
         }
     }
@@ -142,6 +164,10 @@ impl<R: Real> Structure<'_, R> {
             Self::None => Ok(()),
             #[cfg(feature = "accel-bvh")]
             Self::Bvh(s) => s.validate(count),
+            #[cfg(feature = "accel-grid")]
+            Self::Grid(s) => s.validate(count),
+            #[cfg(feature = "accel-kd")]
+            Self::Kd(s) => s.validate(count),
             Self::_Unused(_, never) => match *never {},
         }
     }
@@ -152,6 +178,10 @@ impl<R: Real> Structure<'_, R> {
             Self::None => 0,
             #[cfg(feature = "accel-bvh")]
             Self::Bvh(s) => s.memory(),
+            #[cfg(feature = "accel-grid")]
+            Self::Grid(s) => s.memory(),
+            #[cfg(feature = "accel-kd")]
+            Self::Kd(s) => s.memory(),
             Self::_Unused(_, never) => match *never {},
         }
     }

@@ -69,13 +69,15 @@ fn slack<R: Real>(t: R) -> R {
     t.abs() * (R::ONE.ulp() * R::from_i32(16)) + t.ulp() * R::from_i32(4)
 }
 
+/// `t` moved down by the slack [`RayBox::interval`] widens an entry by (infinities kept).
 #[inline]
-fn widen_down<R: Real>(t: R) -> R {
+pub(super) fn widen_down<R: Real>(t: R) -> R {
     if t.is_finite() { t - slack(t) } else { t }
 }
 
+/// `t` moved up by the slack [`RayBox::interval`] widens an exit by (infinities kept).
 #[inline]
-fn widen_up<R: Real>(t: R) -> R {
+pub(super) fn widen_up<R: Real>(t: R) -> R {
     if t.is_finite() { t + slack(t) } else { t }
 }
 

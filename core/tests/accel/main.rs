@@ -5,3 +5,5 @@
 mod support;
 
 mod bvh;
+mod grid;
+mod kd;

@@ -63,6 +63,20 @@ pub(crate) fn build<R: Real>(kind: AccelKind, boxes: &[Option<Aabb<R>>]) -> Acce
             let indices = Box::leak(vec![0u32; indices].into_boxed_slice());
             Structure::Bvh(accel::Bvh::build(boxes, nodes, indices).unwrap())
         }
+        AccelKind::Grid => {
+            let plan = accel::Grid::<R>::plan(boxes).unwrap();
+            let cells = Box::leak(vec![0u32; plan.cells_len].into_boxed_slice());
+            let indices = Box::leak(vec![0u32; plan.indices_len].into_boxed_slice());
+            Structure::Grid(accel::Grid::build(boxes, &plan, cells, indices).unwrap())
+        }
+        AccelKind::Kd => {
+            let bounded = boxes.iter().flatten().count();
+            let mut scratch = vec![0u32; accel::KdTree::<R>::scratch_len(bounded)];
+            let cap = accel::KdTree::<R>::plan(boxes, &mut scratch).unwrap();
+            let nodes = Box::leak(vec![accel::KdNode::leaf(0, 0); cap.nodes].into_boxed_slice());
+            let indices = Box::leak(vec![0u32; cap.indices].into_boxed_slice());
+            Structure::Kd(accel::KdTree::build(boxes, nodes, indices, &mut scratch).unwrap())
+        }
         other => panic!("{} is not built by the test support yet", other.name()),
     };
     Accel::new(structure, unbounded)

@@ -1,0 +1,16 @@
+//! The uniform grid.
+
+use cardray::accel::AccelKind;
+
+use crate::support::{assert_exact, assert_same_picture};
+
+#[test]
+fn grid_answers_every_ray_as_linear_search() {
+    let rays = assert_exact(AccelKind::Grid);
+    assert!(rays > 2000, "{rays} rays compared");
+}
+
+#[test]
+fn grid_keeps_the_picture() {
+    assert_same_picture(AccelKind::Grid);
+}
