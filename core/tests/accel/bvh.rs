@@ -2,7 +2,7 @@
 
 use cardray::accel::AccelKind;
 
-use crate::support::{assert_exact, assert_same_picture};
+use crate::support::{assert_contract, assert_exact, assert_same_picture};
 
 #[test]
 fn bvh_answers_every_ray_as_linear_search() {
@@ -13,4 +13,10 @@ fn bvh_answers_every_ray_as_linear_search() {
 #[test]
 fn bvh_keeps_the_picture() {
     assert_same_picture(AccelKind::Bvh);
+}
+
+#[test]
+fn bvh_visits_every_box_the_ray_meets() {
+    let rays = assert_contract(AccelKind::Bvh);
+    assert!(rays > 2000, "{rays} rays checked");
 }

@@ -393,3 +393,277 @@ pub(crate) fn assert_same_picture(kind: AccelKind) {
     );
     assert_eq!(plain, fast, "{} changed the picture", kind.name());
 }
+
+/// Scenes of bare boxes for [`assert_contract`]: random small boxes, unit boxes on an
+/// integer lattice (faces in common planes), flat boxes in one plane, every box in one
+/// point, one huge box among small ones, and none or one bounded box among unbounded.
+pub(crate) fn box_scenes(seed: u64) -> Vec<(&'static str, Vec<Option<Aabb<f64>>>)> {
+    let mut rng = Rng(seed);
+    let mut random = Vec::new();
+    for _ in 0..300 {
+        let c = rng.point(6.0);
+        let s = rng.range(0.02, 0.8);
+        random.push(Some(Aabb::new(c, c + Vec3::new(s, s * 0.5, s * 1.5))));
+    }
+    let mut lattice = Vec::new();
+    for k in 0..120 {
+        let p = Vec3::new((k % 5) as f64, (k / 5 % 5) as f64, (k / 25) as f64);
+        lattice.push(Some(Aabb::new(p, p + Vec3::new(1.0, 1.0, 1.0))));
+    }
+    let mut flat = Vec::new();
+    for _ in 0..150 {
+        let c = rng.point(5.0);
+        let c = Vec3::new(c.x, c.y, 0.0);
+        flat.push(Some(Aabb::new(c, c + Vec3::new(0.3, 0.2, 0.0))));
+    }
+    let point = vec![Some(Aabb::point(Vec3::new(1.0, -2.0, 0.5))); 40];
+    let mut huge = vec![Some(Aabb::new(
+        Vec3::new(-40.0, -40.0, -40.0),
+        Vec3::new(40.0, 40.0, 40.0),
+    ))];
+    for _ in 0..200 {
+        let c = rng.point(3.0);
+        huge.push(Some(Aabb::new(c, c + Vec3::new(0.1, 0.1, 0.1))));
+    }
+    // Thin walls close together: entries closer than a cell, so some lie just past a cell
+    // or split plane and a traversal stopping a little early misses them.
+    let walls = (0..160)
+        .map(|k| {
+            let x = k as f64 * 0.037 - 3.0;
+            Some(Aabb::new(
+                Vec3::new(x, -3.0, -3.0),
+                Vec3::new(x + 0.02, 3.0, 3.0 - 0.01 * k as f64),
+            ))
+        })
+        .collect();
+    let one = vec![
+        None,
+        Some(Aabb::new(Vec3::ZERO, Vec3::new(1.0, 2.0, 3.0))),
+        None,
+    ];
+    vec![
+        ("random", random),
+        ("lattice", lattice),
+        ("flat", flat),
+        ("point", point),
+        ("huge", huge),
+        ("walls", walls),
+        ("one", one),
+        ("none", vec![None, None]),
+        ("empty", Vec::new()),
+    ]
+}
+
+/// Rays for a box scene: random ones (some from inside), and rays along the axes exactly
+/// in the planes `planes` gives (cell or split planes) and in the boxes' face planes,
+/// including along plane intersections (edges of cells).
+fn contract_rays(
+    rng: &mut Rng,
+    boxes: &[Option<Aabb<f64>>],
+    planes: &[(usize, f64)],
+) -> Vec<Ray<f64>> {
+    let bounds = boxes
+        .iter()
+        .flatten()
+        .fold(None, |a: Option<Aabb<f64>>, b| {
+            Some(a.map_or(*b, |a| a.union(b)))
+        })
+        .unwrap_or(Aabb::new(
+            Vec3::new(-1.0, -1.0, -1.0),
+            Vec3::new(1.0, 1.0, 1.0),
+        ));
+    let centre = (bounds.min + bounds.max) * 0.5;
+    let half = {
+        let d = bounds.max - bounds.min;
+        d.x.max(d.y).max(d.z) * 0.5 + 0.5
+    };
+    let inside = |rng: &mut Rng| {
+        let d = bounds.max - bounds.min;
+        bounds.min + Vec3::new(d.x * rng.unit(), d.y * rng.unit(), d.z * rng.unit())
+    };
+    let axis = |a: usize, s: f64| match a {
+        0 => Vec3::new(s, 0.0, 0.0),
+        1 => Vec3::new(0.0, s, 0.0),
+        _ => Vec3::new(0.0, 0.0, s),
+    };
+    let set = |p: Vec3<f64>, a: usize, x: f64| match a {
+        0 => Vec3::new(x, p.y, p.z),
+        1 => Vec3::new(p.x, x, p.z),
+        _ => Vec3::new(p.x, p.y, x),
+    };
+    let mut rays = Vec::new();
+    for _ in 0..60 {
+        let o = centre + rng.point(half * 2.5);
+        let target = inside(rng);
+        rays.push(Ray::new(o, target - o));
+        let o = inside(rng);
+        rays.push(Ray::new(o, rng.point(1.0)));
+    }
+    // In a plane (one axis fixed at its coordinate), along another axis or diagonally
+    // in the plane; also along the line where two planes of different axes meet.
+    let pick = |rng: &mut Rng, list: &[(usize, f64)]| list[rng.below(list.len())];
+    let mut face_planes = Vec::new();
+    for b in boxes.iter().flatten().take(60) {
+        for a in 0..3 {
+            face_planes.push((a, b.min.axis(a)));
+            face_planes.push((a, b.max.axis(a)));
+        }
+    }
+    for list in [planes, &face_planes[..]] {
+        if list.is_empty() {
+            continue;
+        }
+        for _ in 0..50 {
+            let (a, x) = pick(rng, list);
+            let (b, y) = pick(rng, list);
+            let along = (a + 1 + rng.below(2)) % 3;
+            let s = if rng.below(2) == 0 { 1.0 } else { -1.0 };
+            let mut o = set(inside(rng), a, x);
+            let from_outside = rng.below(2) == 0;
+            if from_outside {
+                o = set(o, along, centre.axis(along) - s * half * 3.0);
+            }
+            rays.push(Ray::new(o, axis(along, s)));
+            // Diagonal within the plane `a = x`.
+            let other = 3 - a - along;
+            rays.push(Ray::new(
+                o,
+                axis(along, s) + axis(other, rng.range(-1.0, 1.0)),
+            ));
+            if b != a {
+                // Along the line a = x, b = y.
+                let c = 3 - a - b;
+                let o = set(set(o, a, x), b, y);
+                let o = if from_outside {
+                    set(o, c, centre.axis(c) - s * half * 3.0)
+                } else {
+                    o
+                };
+                rays.push(Ray::new(o, axis(c, s)));
+            }
+        }
+    }
+    rays
+}
+
+/// The planes a structure cuts space with: a grid's cell planes, a kd-tree's splits.
+fn structure_planes<R: Real>(structure: &Structure<'_, R>) -> Vec<(usize, f64)> {
+    match structure {
+        Structure::Grid(g) => {
+            let mut planes = Vec::new();
+            for a in 0..3 {
+                let n = g.resolution[a];
+                let (lo, hi) = (g.bounds.min.axis(a), g.bounds.max.axis(a));
+                let step = (hi - lo) / R::from_i32(n.max(1) as i32);
+                for k in 0..=n {
+                    let p = if k == n {
+                        hi
+                    } else {
+                        lo + step * R::from_i32(k as i32)
+                    };
+                    planes.push((a, p.to_f64()));
+                }
+            }
+            planes
+        }
+        Structure::Kd(t) => t
+            .nodes
+            .iter()
+            .filter(|n| !n.is_leaf())
+            .map(|n| (n.axis as usize, n.split.to_f64()))
+            .collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// Asserts the traversal contract of `kind` directly, on bare boxes: every primitive whose
+/// padded box the ray's widened interval meets before the final cull distance is visited,
+/// whether `visit` never culls, culls to each box's entry (ties at equal `t`), to a point
+/// inside it, or to the entry of the next box the ray meets after it (so the traversal
+/// must still reach that box, however close behind a plane it lies); and `Break` stops at
+/// once. Returns how many rays were checked.
+pub(crate) fn assert_contract(kind: AccelKind) -> usize {
+    let mut checked = 0;
+    for (name, boxes) in box_scenes(11) {
+        checked += contract_in::<f64>(kind, name, &boxes, 21);
+        checked += contract_in::<f32>(kind, name, &boxes, 22);
+    }
+    checked
+}
+
+fn contract_in<R: Real>(
+    kind: AccelKind,
+    name: &str,
+    boxes64: &[Option<Aabb<f64>>],
+    seed: u64,
+) -> usize {
+    let boxes: Vec<Option<Aabb<R>>> = boxes64
+        .iter()
+        .map(|b| b.map(|b| Aabb::new(v(b.min), v(b.max))))
+        .collect();
+    let built = build(kind, &boxes);
+    built.validate(boxes.len()).unwrap();
+    let scene = accel::scene_bounds(&boxes);
+    let padded: Vec<Option<Aabb<R>>> = boxes
+        .iter()
+        .map(|b| b.zip(scene).map(|(b, s)| accel::padded(b, &s)))
+        .collect();
+    let mut rng = Rng(seed);
+    let planes = structure_planes(&built.structure);
+    let rays = contract_rays(&mut rng, boxes64, &planes);
+    let far = R::from_f64(1e6);
+    for (k, ray64) in rays.iter().enumerate() {
+        let ray = Ray::new(v::<R>(ray64.origin), v::<R>(ray64.dir));
+        let rb = accel::RayBox::new(&ray);
+        let meets = |j: usize, cull: R| padded[j].and_then(|b| rb.interval(&b, R::ZERO, cull));
+        // Every box the ray meets, by widened entry, for the adversarial mode.
+        let mut entries: Vec<R> = (0..boxes.len())
+            .filter_map(|j| meets(j, far).map(|(enter, _)| enter))
+            .collect();
+        entries.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        for mode in 0..4 {
+            let mut seen = vec![false; boxes.len()];
+            let mut cull = far;
+            let _ = built.structure.traverse(&rb, far, |i| {
+                let i = i as usize;
+                seen[i] = true;
+                if let Some((enter, exit)) = meets(i, cull) {
+                    let t = match mode {
+                        0 => cull,
+                        1 => enter,
+                        // The next larger entry: the traversal must still reach that box.
+                        3 => entries
+                            .iter()
+                            .copied()
+                            .find(|&e| e > enter)
+                            .unwrap_or(enter),
+                        _ => enter + (exit - enter) * R::from_f64(0.5),
+                    };
+                    if t < cull {
+                        cull = t;
+                    }
+                }
+                core::ops::ControlFlow::Continue(cull)
+            });
+            for j in 0..boxes.len() {
+                assert!(
+                    seen[j] || meets(j, cull).is_none(),
+                    "{} ({}, scene {name}, mode {mode}): ray {k} {ray:?} meets box {j} \
+                     {:?} at {:?} (cull {cull:?}) but did not visit it",
+                    kind.name(),
+                    R::NAME,
+                    padded[j],
+                    meets(j, cull),
+                );
+            }
+        }
+        // Break ends the traversal at once.
+        let mut calls = 0;
+        let flow = built.structure.traverse(&rb, far, |_| {
+            calls += 1;
+            core::ops::ControlFlow::Break(())
+        });
+        assert!(calls <= 1 && (calls == 0 || flow.is_break()));
+    }
+    rays.len()
+}
