@@ -38,7 +38,8 @@
 //! visits every cell around it: no rounding of the crossing order can skip one. An axis the
 //! ray does not move along keeps the cells whose closed extent holds the origin (both, for
 //! a ray exactly in a cell plane). A non-empty cell is tested with [`RayBox::interval`] on
-//! its box before its primitives are offered.
+//! its box (spanning the grid on the axes the ray does not move along) before its
+//! primitives are offered.
 //!
 //! # Why it is exact
 //!
@@ -521,6 +522,14 @@ impl<'a, R: Real> Grid<'a, R> {
     }
 }
 
+fn with_axis<R: Copy>(v: Vec3<R>, axis: usize, value: R) -> Vec3<R> {
+    match axis {
+        0 => Vec3::new(value, v.y, v.z),
+        1 => Vec3::new(v.x, value, v.z),
+        _ => Vec3::new(v.x, v.y, value),
+    }
+}
+
 fn each_cell(r: &[(u32, u32); 3], mut f: impl FnMut([u32; 3])) {
     for z in r[2].0..=r[2].1 {
         for y in r[1].0..=r[1].1 {
@@ -669,7 +678,16 @@ impl<R: Real> Walk<'_, '_, R> {
         if start >= end {
             return ControlFlow::Continue(());
         }
-        let b = self.lattice.cell_box(cell);
+        // The axes the ray does not move along were settled by the walk's ranges: the
+        // cell's box spans the grid on them (a fixed-point `0 * inf` is 0, not NaN, and
+        // would refuse a ray lying in the cell's upper face plane).
+        let mut b = self.lattice.cell_box(cell);
+        for a in 0..3 {
+            if !self.ray.inv.axis(a).is_finite() {
+                b.min = with_axis(b.min, a, self.grid.bounds.min.axis(a));
+                b.max = with_axis(b.max, a, self.grid.bounds.max.axis(a));
+            }
+        }
         if self.ray.interval(&b, R::ZERO, *cull).is_none() {
             return ControlFlow::Continue(());
         }
@@ -789,5 +807,122 @@ mod tests {
     fn builds_are_deterministic() {
         let boxes: Vec<_> = (0..30).map(|k| unit((k * 7 % 11) as f64, 0.7)).collect();
         assert_eq!(built(&boxes).1, built(&boxes).1);
+    }
+
+    /// The primitives a traversal offers, culling to `cull(i)` after each.
+    fn offered<R: Real>(
+        grid: &Grid<'_, R>,
+        ray: &crate::Ray<R>,
+        mut cull: impl FnMut(u32) -> R,
+    ) -> Vec<u32> {
+        let mut seen = Vec::new();
+        let _ = grid.traverse(&RayBox::new(ray), R::from_f64(1e9), |i| {
+            seen.push(i);
+            ControlFlow::Continue(cull(i))
+        });
+        seen.sort();
+        seen.dedup();
+        seen
+    }
+
+    fn v<R: Real>(x: f64, y: f64, z: f64) -> Vec3<R> {
+        Vec3::new(R::from_f64(x), R::from_f64(y), R::from_f64(z))
+    }
+
+    /// Cells `[0, 1]` and `[1, 2]` along x (and y for `ny == 2`), cell `k` listing `k`.
+    fn hand_built<R: Real>(ny: u32) -> Grid<'static, R> {
+        let count = 2 * ny;
+        let cells: Vec<u32> = (0..=count).collect();
+        let indices: Vec<u32> = (0..count).collect();
+        Grid::new(
+            Aabb::new(v(0.0, 0.0, 0.0), v(2.0, ny as f64, 1.0)),
+            [2, ny, 1],
+            cells.leak(),
+            indices.leak(),
+        )
+    }
+
+    #[test]
+    fn a_box_on_a_cell_plane_is_in_both_cells() {
+        let lattice = Lattice::new(
+            &Aabb::new(v::<f64>(0.0, 0.0, 0.0), v(4.0, 4.0, 4.0)),
+            [4; 3],
+        );
+        assert_eq!(lattice.cells_meeting(0, 2.0, 2.0), (1, 2));
+        assert_eq!(lattice.cells_meeting(0, 0.0, 0.0), (0, 0));
+        assert_eq!(lattice.cells_meeting(0, 4.0, 4.0), (3, 3));
+        assert_eq!(lattice.cells_meeting(0, 1.5, 3.0), (1, 3));
+        assert_eq!(lattice.cells_meeting(0, 5.0, 6.0), (4, 3), "none");
+    }
+
+    #[test]
+    fn rays_in_cell_planes_visit_both_sides() {
+        fn check<R: Real>() {
+            let grid = hand_built::<R>(1);
+            let never = |_| R::from_f64(1e9);
+            // In the plane x = 1, along y, from outside and from inside.
+            for o in [v(1.0, -1.0, 0.5), v(1.0, 0.5, 0.5)] {
+                assert_eq!(
+                    offered(&grid, &crate::Ray::new(o, v(0.0, 1.0, 0.0)), never),
+                    [0, 1]
+                );
+            }
+            // Along the grid's faces z = 0 and z = 1, and along x in the plane y = 0. (In
+            // fixed point `0 * inf` is 0, so the slab test puts a ray in a box's upper face
+            // plane outside it: padded boxes never end at a real hit.)
+            for z in [0.0, 1.0] {
+                if z == 1.0 && R::NAME.starts_with('Q') {
+                    continue;
+                }
+                let r = crate::Ray::new(v(-1.0, 0.5, z), v(1.0, 0.0, 0.0));
+                assert_eq!(offered(&grid, &r, never), [0, 1], "z = {z}");
+            }
+            let r = crate::Ray::new(v(3.0, 0.0, 0.5), v(-1.0, 0.0, 0.0));
+            assert_eq!(offered(&grid, &r, never), [0, 1]);
+            // Through the corner shared by four cells, both diagonals and both ways.
+            let grid = hand_built::<R>(2);
+            for (o, d) in [
+                (v(-1.0, -1.0, 0.5), v(1.0, 1.0, 0.0)),
+                (v(3.0, 3.0, 0.5), v(-1.0, -1.0, 0.0)),
+                (v(-1.0, 3.0, 0.5), v(1.0, -1.0, 0.0)),
+                (v(1.0, 1.0, 0.5), v(1.0, 1.0, 0.0)),
+            ] {
+                let seen = offered(&grid, &crate::Ray::new(o, d), never);
+                assert_eq!(seen, [0, 1, 2, 3], "{o:?} {d:?}");
+            }
+        }
+        check::<f64>();
+        check::<f32>();
+        check::<crate::num::Q16_16>();
+    }
+
+    #[test]
+    fn a_cull_at_the_true_crossing_still_reaches_the_next_cell() {
+        // The computed crossing of x = 1 may round up past the exact one; culling to the
+        // exact one (rounded down) must not stop the walk before cell 1.
+        let grid = hand_built::<f32>(1);
+        let mut rng = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let o = v::<f32>(-3.0 * next(), next(), next());
+            let d = v::<f32>(0.1 + next(), next() - 0.5, next() - 0.5);
+            let exact = (1.0 - o.x as f64) / d.x as f64;
+            let mut down = exact as f32;
+            if down as f64 > exact {
+                down = f32::from_bits(down.to_bits() - 1);
+            }
+            let ray = crate::Ray::new(o, d);
+            let seen = offered(&grid, &ray, |_| down);
+            let y = o.y as f64 + exact * d.y as f64;
+            let z = o.z as f64 + exact * d.z as f64;
+            if (0.0..=1.0).contains(&y) && (0.0..=1.0).contains(&z) {
+                assert_eq!(seen, [0, 1], "{ray:?}");
+            }
+        }
     }
 }

@@ -677,4 +677,93 @@ mod tests {
         let deep = KdTree::new(tree.bounds, chain.leak(), &[]);
         assert!(deep.validate(1).is_err());
     }
+
+    fn v<R: Real>(x: f64, y: f64, z: f64) -> Vec3<R> {
+        Vec3::new(R::from_f64(x), R::from_f64(y), R::from_f64(z))
+    }
+
+    /// The box `[0, 2]^3` split at x = 1: primitive 0 below, 1 above.
+    fn hand_built<R: Real>() -> KdTree<'static, R> {
+        let nodes = vec![
+            KdNode::interior(0, R::ONE, 1),
+            KdNode::leaf(0, 1),
+            KdNode::leaf(1, 1),
+        ];
+        KdTree::new(
+            Aabb::new(v(0.0, 0.0, 0.0), v(2.0, 2.0, 2.0)),
+            nodes.leak(),
+            vec![0, 1].leak(),
+        )
+    }
+
+    fn offered<R: Real>(
+        tree: &KdTree<'_, R>,
+        ray: &crate::Ray<R>,
+        mut cull: impl FnMut(u32) -> R,
+    ) -> Vec<u32> {
+        let mut seen = Vec::new();
+        let _ = tree.traverse(&RayBox::new(ray), R::from_f64(1e9), |i| {
+            seen.push(i);
+            ControlFlow::Continue(cull(i))
+        });
+        seen.sort();
+        seen
+    }
+
+    #[test]
+    fn rays_in_split_planes_visit_both_sides() {
+        fn check<R: Real>() {
+            let tree = hand_built::<R>();
+            let never = |_| R::from_f64(1e9);
+            for (o, d) in [
+                (v(1.0, -1.0, 0.5), v(0.0, 1.0, 0.0)),
+                (v(1.0, 0.5, 0.5), v(0.0, -1.0, 0.0)),
+                (v(1.0, 3.0, 3.0), v(0.0, -1.0, -1.0)),
+                (v(1.0, 1.0, 1.0), v(0.0, 0.0, 1.0)),
+            ] {
+                assert_eq!(offered(&tree, &crate::Ray::new(o, d), never), [0, 1]);
+            }
+            // Off the plane and parallel to it: one side only.
+            let r = crate::Ray::new(v(0.5, -1.0, 0.5), v(0.0, 1.0, 0.0));
+            assert_eq!(offered(&tree, &r, never), [0]);
+            // Crossing it, either way; starting on it.
+            let r = crate::Ray::new(v(-1.0, 1.0, 1.0), v(1.0, 0.1, 0.0));
+            assert_eq!(offered(&tree, &r, never), [0, 1]);
+            let r = crate::Ray::new(v(1.0, 1.0, 1.0), v(-1.0, 0.1, 0.0));
+            assert_eq!(offered(&tree, &r, never), [0, 1]);
+        }
+        check::<f64>();
+        check::<f32>();
+        check::<crate::num::Q16_16>();
+    }
+
+    #[test]
+    fn a_cull_at_the_true_crossing_still_reaches_the_far_side() {
+        // The computed crossing of x = 1 may round up past the exact one; culling to the
+        // exact one (rounded down) must not skip the far child.
+        let tree = hand_built::<f32>();
+        let mut rng = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let o = v::<f32>(-3.0 * next(), 2.0 * next(), 2.0 * next());
+            let d = v::<f32>(0.1 + next(), next() - 0.5, next() - 0.5);
+            let exact = (1.0 - o.x as f64) / d.x as f64;
+            let mut down = exact as f32;
+            if down as f64 > exact {
+                down = f32::from_bits(down.to_bits() - 1);
+            }
+            let ray = crate::Ray::new(o, d);
+            let seen = offered(&tree, &ray, |_| down);
+            let y = o.y as f64 + exact * d.y as f64;
+            let z = o.z as f64 + exact * d.z as f64;
+            if (0.0..=2.0).contains(&y) && (0.0..=2.0).contains(&z) {
+                assert_eq!(seen, [0, 1], "{ray:?}");
+            }
+        }
+    }
 }
