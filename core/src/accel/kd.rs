@@ -225,7 +225,7 @@ fn run<R: Real>(
         let mut nl = 0;
         for k in start..start + len {
             let i = scratch[k];
-            if boxed(i).min.axis(axis) <= plane {
+            if sides(&boxed(i), axis, plane).0 {
                 *scratch.get_mut(top + nl).ok_or(too_small)? = i;
                 nl += 1;
             }
@@ -233,7 +233,7 @@ fn run<R: Real>(
         let mut nr = 0;
         for k in start..start + len {
             let i = scratch[k];
-            if boxed(i).max.axis(axis) >= plane {
+            if sides(&boxed(i), axis, plane).1 {
                 *scratch.get_mut(top + nl + nr).ok_or(too_small)? = i;
                 nr += 1;
             }
@@ -256,6 +256,12 @@ fn run<R: Real>(
         sp += 2;
     }
     Ok((used, refs, Some(root)))
+}
+
+/// Which sides of the plane `axis = plane` a (padded) box reaches: below, above. A box
+/// touching the plane reaches both (closed regions).
+fn sides<R: Real>(b: &Aabb<R>, axis: usize, plane: R) -> (bool, bool) {
+    (b.min.axis(axis) <= plane, b.max.axis(axis) >= plane)
 }
 
 /// Scratch entries a build over `bounded` primitives needs at most.
@@ -611,6 +617,18 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    #[test]
+    fn a_box_touching_a_plane_goes_to_both_sides() {
+        let b = Aabb::new(v::<f64>(0.0, 0.0, 0.0), v(1.0, 1.0, 1.0));
+        assert_eq!(sides(&b, 0, 1.0), (true, true));
+        assert_eq!(sides(&b, 1, 0.0), (true, true));
+        assert_eq!(sides(&b, 2, 0.5), (true, true));
+        assert_eq!(sides(&b, 0, 1.5), (true, false));
+        assert_eq!(sides(&b, 0, -0.5), (false, true));
+        let flat = Aabb::point(v::<f32>(2.0, 2.0, 2.0));
+        assert_eq!(sides(&flat, 1, 2.0), (true, true));
     }
 
     #[test]

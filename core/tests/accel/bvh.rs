@@ -2,7 +2,7 @@
 
 use cardray::accel::AccelKind;
 
-use crate::support::{assert_contract, assert_exact, assert_same_picture};
+use crate::support::{assert_contract, assert_exact, assert_exact_special, assert_same_picture};
 
 #[test]
 fn bvh_answers_every_ray_as_linear_search() {
@@ -19,4 +19,10 @@ fn bvh_keeps_the_picture() {
 fn bvh_visits_every_box_the_ray_meets() {
     let rays = assert_contract(AccelKind::Bvh);
     assert!(rays > 2000, "{rays} rays checked");
+}
+
+#[test]
+fn bvh_is_exact_in_awkward_worlds() {
+    let rays = assert_exact_special(AccelKind::Bvh);
+    assert!(rays > 2000, "{rays} rays compared");
 }

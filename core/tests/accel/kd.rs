@@ -2,7 +2,7 @@
 
 use cardray::accel::AccelKind;
 
-use crate::support::{assert_contract, assert_exact, assert_same_picture};
+use crate::support::{assert_contract, assert_exact, assert_exact_special, assert_same_picture};
 
 #[test]
 fn kd_answers_every_ray_as_linear_search() {
@@ -19,4 +19,10 @@ fn kd_keeps_the_picture() {
 fn kd_visits_every_box_the_ray_meets() {
     let rays = assert_contract(AccelKind::Kd);
     assert!(rays > 2000, "{rays} rays checked");
+}
+
+#[test]
+fn kd_is_exact_in_awkward_worlds() {
+    let rays = assert_exact_special(AccelKind::Kd);
+    assert!(rays > 2000, "{rays} rays compared");
 }

@@ -314,9 +314,19 @@ fn exact_in<R: Real>(kind: AccelKind, seed: u64, count: usize) -> usize {
     let built = build(kind, &boxes(&objects));
     built.validate(objects.len()).unwrap();
     let rays = rays::<R>(seed ^ 0x55, &objects, 400, half);
+    compare(kind, &built, &objects, &rays)
+}
+
+/// Asserts `built` answers every ray as linear search does (nearest hit and shadows).
+fn compare<R: Real>(
+    kind: AccelKind,
+    built: &Accel<'_, R>,
+    objects: &[whitted::Object<'_, R>],
+    rays: &[Ray<R>],
+) -> usize {
     for (k, ray) in rays.iter().enumerate() {
-        let linear = answer(&Accel::NONE, &objects, ray);
-        let fast = answer(&built, &objects, ray);
+        let linear = answer(&Accel::NONE, objects, ray);
+        let fast = answer(built, objects, ray);
         assert_eq!(
             fast,
             linear,
@@ -332,7 +342,7 @@ fn exact_in<R: Real>(kind: AccelKind, seed: u64, count: usize) -> usize {
                 })
             };
             assert_eq!(
-                any(&built),
+                any(built),
                 any(&Accel::NONE),
                 "{} shadow answer differs on ray {k}",
                 kind.name()
@@ -340,6 +350,67 @@ fn exact_in<R: Real>(kind: AccelKind, seed: u64, count: usize) -> usize {
         }
     }
     rays.len()
+}
+
+/// Asserts `kind` answers as linear search does in the awkward worlds: one huge sphere
+/// around many small ones (rays from outside and inside), every object in one point
+/// (identical tiny spheres and triangles collapsed to that point), no bounded object (only
+/// planes), and one bounded object among planes; in `f64` and `f32`. Returns how many rays
+/// were compared.
+pub(crate) fn assert_exact_special(kind: AccelKind) -> usize {
+    special_in::<f64>(kind) + special_in::<f32>(kind)
+}
+
+fn special_in<R: Real>(kind: AccelKind) -> usize {
+    let sphere = |c: Vec3<f64>, r: f64| {
+        whitted::Object::new(Shape::Sphere(Sphere::new(v(c), R::from_f64(r))), 0)
+    };
+    let plane = |z: f64| {
+        whitted::Object::new(
+            Shape::Plane(Plane::new(
+                v(Vec3::new(0.0, 0.0, z)),
+                v(Vec3::new(0.1, 0.0, 1.0)),
+            )),
+            0,
+        )
+    };
+    let mut rng = Rng(77);
+    let mut huge = vec![sphere(Vec3::ZERO, 30.0)];
+    for _ in 0..150 {
+        huge.push(sphere(rng.point(6.0), rng.range(0.1, 0.4)));
+    }
+    huge.push(huge[40]);
+    let p = Vec3::new(1.0, 1.0, 1.0);
+    let mut point = vec![sphere(p, 0.01); 12];
+    for _ in 0..5 {
+        point.push(whitted::Object::new(
+            Shape::Triangle(Triangle::flat([v(p); 3])),
+            0,
+        ));
+    }
+    point.push(sphere(p, 0.02));
+    let worlds = [
+        huge,
+        point,
+        vec![plane(-8.0), plane(-9.0)],
+        vec![plane(-8.0), sphere(p, 1.0), plane(-9.0)],
+    ];
+    let mut compared = 0;
+    for objects in &worlds {
+        let built = build(kind, &boxes(objects));
+        built.validate(objects.len()).unwrap();
+        let mut rays = rays::<R>(91, objects, 200, 6.0);
+        for _ in 0..200 {
+            // At the point, and from inside the huge sphere outwards.
+            let from = rng.point(12.0);
+            let to = p + rng.point(0.01);
+            rays.push(Ray::new(v(from), v(to - from)));
+            let from = rng.point(5.0);
+            rays.push(Ray::new(v(from), v(rng.point(1.0))));
+        }
+        compared += compare(kind, &built, objects, &rays);
+    }
+    compared
 }
 
 /// Renders a random world with lights at 40 x 40 with and without `kind` (objects and
