@@ -5,9 +5,10 @@
 //!
 //! Each node's region (the root's is the union of the [`padded`] boxes) is split by the
 //! cheapest plane of [`BINS`]` - 1` candidates per axis, evenly spaced across the region
-//! (binned SAH): the cost of a split is `1 + (A_left n_left + A_right n_right) / A` (areas
-//! of the two sub-regions, `n` the primitives whose padded box reaches each side), cut by
-//! a fifth when one side is empty; a node stays a leaf when no split is cheaper than
+//! (binned SAH): the cost of a split is `0.3 + (A_left n_left + A_right n_right) / A` in
+//! primitive tests (areas of the two sub-regions, `n` the primitives whose padded box
+//! reaches each side; a step costs about a third of a test), the tests cut by a fifth when
+//! one side is empty; a node stays a leaf when no split is cheaper than
 //! testing its `n` primitives, or at depth `8 + 1.3 log2 N` (Pharr and Humphreys), never
 //! deeper than [`MAX_STACK`]` - 2`. A primitive goes left if its padded box's `min <=
 //! split` and right if its `max >= split` (a box touching the plane goes to both).
@@ -48,7 +49,7 @@ use crate::{Real, Vec3};
 /// Candidate planes per axis are the inner boundaries of this many bins.
 const BINS: usize = 32;
 /// The SAH's cost of one traversal step, in primitive tests.
-const TRAVERSAL_COST: f64 = 1.0;
+const TRAVERSAL_COST: f64 = 0.3;
 /// How much cheaper a split with one empty side is counted.
 const EMPTY_BONUS: f64 = 0.2;
 /// `KdNode::axis` of a leaf.

@@ -26,3 +26,10 @@ fn grid_is_exact_in_awkward_worlds() {
     let rays = assert_exact_special(AccelKind::Grid);
     assert!(rays > 2000, "{rays} rays compared");
 }
+
+#[test]
+fn grid_offers_few_primitives() {
+    let (all, culled) = crate::support::offers_per_ray(AccelKind::Grid);
+    eprintln!("grid: {all:.1} offers a ray, {culled:.1} culling");
+    assert!(all < 20.0 && culled < all, "{all} {culled} of 300");
+}

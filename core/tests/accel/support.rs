@@ -738,3 +738,35 @@ fn contract_in<R: Real>(
     }
     rays.len()
 }
+
+/// The average number of primitives `kind` offers a ray among 300 small random boxes,
+/// without culling and culling at each box's entry: a structure that offers everything is
+/// exact too, so each structure's test bounds these.
+pub(crate) fn offers_per_ray(kind: AccelKind) -> (f64, f64) {
+    let (_, boxes64) = box_scenes(11).swap_remove(0);
+    let boxes: Vec<Option<Aabb<f64>>> = boxes64;
+    let built = build(kind, &boxes);
+    let scene = accel::scene_bounds(&boxes).unwrap();
+    let mut rng = Rng(5);
+    let (mut all, mut culled) = (0usize, 0usize);
+    let rays = 300;
+    for _ in 0..rays {
+        let o = rng.point(15.0);
+        let target = rng.point(6.0);
+        let ray = accel::RayBox::new(&Ray::new(o, target - o));
+        let _ = built.structure.traverse(&ray, 1e9, |_| {
+            all += 1;
+            core::ops::ControlFlow::Continue(1e9)
+        });
+        let mut cull = 1e9;
+        let _ = built.structure.traverse(&ray, 1e9, |i| {
+            culled += 1;
+            let b = accel::padded(boxes[i as usize].unwrap(), &scene);
+            if let Some((enter, _)) = ray.interval(&b, 0.0, cull) {
+                cull = enter;
+            }
+            core::ops::ControlFlow::Continue(cull)
+        });
+    }
+    (all as f64 / rays as f64, culled as f64 / rays as f64)
+}
