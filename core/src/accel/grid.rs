@@ -442,16 +442,19 @@ impl<'a, R: Real> Grid<'a, R> {
         loop {
             // The earliest event, entries before exits at equal t.
             let mut next: Option<(R, usize, bool)> = None;
+            let sooner = |t: R, enters: bool, next: &Option<(R, usize, bool)>| {
+                next.is_none_or(|(u, _, e)| t < u || (t == u && enters && !e))
+            };
             for (a, w) in axes.iter().enumerate() {
                 if !w.moving {
                     continue;
                 }
                 if let Some(g) = w.gain
-                    && next.is_none_or(|(t, _, _)| g < t)
+                    && sooner(g, true, &next)
                 {
                     next = Some((g, a, true));
                 }
-                if next.is_none_or(|(t, _, _)| w.loss < t) {
+                if sooner(w.loss, false, &next) {
                     next = Some((w.loss, a, false));
                 }
             }
@@ -801,6 +804,27 @@ mod tests {
         let mut g = grid;
         g.bounds.min.x = f64::NAN;
         assert!(g.validate(20).is_err(), "a NaN box");
+    }
+
+    #[test]
+    fn density_trades_cells_for_references() {
+        let boxes: Vec<_> = (0..200)
+            .map(|k| unit((k * 37 % 101) as f64 * 0.1, 0.3))
+            .collect();
+        let mut last = (0, 0);
+        for density in [0.25, 1.0, 4.0, 16.0, 64.0] {
+            let plan = Grid::plan_with_density(&boxes, density).unwrap();
+            let cells = vec![0u32; plan.cells_len].leak();
+            let indices = vec![0u32; plan.indices_len].leak();
+            let grid = Grid::build_with_density(&boxes, density, cells, indices).unwrap();
+            grid.validate(boxes.len()).unwrap();
+            assert_eq!(grid.resolution, plan.resolution);
+            assert!(
+                plan.cells_len > last.0 && plan.indices_len >= last.1,
+                "{plan:?}"
+            );
+            last = (plan.cells_len, plan.indices_len);
+        }
     }
 
     #[test]
