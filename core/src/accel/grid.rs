@@ -5,19 +5,20 @@
 //!
 //! The grid's box is the union of the primitives' [`padded`] boxes. The resolution follows
 //! Cleary and Wyvill's density heuristic: cubic cells of side `s` with
-//! `s^3 = volume / (density * N)`, so about `density` cells per primitive ([`Grid::DENSITY`] by
-//! default, [`Grid::plan_with_density`] for the trade-off), `extent / s` cells on an axis
-//! rounded, at least 1, at most [`Grid::MAX_RESOLUTION`]. An axis thinner than one cell (a flat
-//! scene, or every object in one point) gets one cell and the side is recomputed over the
-//! other axes, so flat scenes get square cells in their plane instead of a cube root of
-//! almost nothing.
+//! `s^3 = volume / (density * N)`, so about `density` cells per primitive
+//! ([`Grid::DENSITY`] by default, [`Grid::plan_with_density`] for the trade-off),
+//! `extent / s` cells on an axis rounded, at least 1, at most [`Grid::MAX_RESOLUTION`]. An
+//! axis thinner than one cell (a flat scene, or every object in one point) gets one cell
+//! and the side is recomputed over the other axes, so flat scenes get square cells in their
+//! plane instead of a cube root of almost nothing.
 //!
 //! Storage is compressed sparse rows: `cells[c]..cells[c + 1]` is cell `c`'s run in
 //! `indices` (cells numbered `x + nx (y + ny z)`), each run in increasing primitive order.
 //! [`Grid::plan`] counts the overlaps exactly in a first pass, so the caller allocates
 //! `cells_len` and `indices_len` entries; [`Grid::build`] counts again into `cells`, takes
 //! the prefix sum and fills `indices` (no scratch memory). Memory: 4 bytes a cell (about
-//! `4 density` bytes a primitive) plus 4 bytes for every cell a primitive's box touches.
+//! `4 density` bytes a primitive) plus 4 bytes for every cell a primitive's box touches;
+//! over 300 small random boxes (the accel tests' scene) about 26 bytes a primitive.
 //!
 //! # Traversal
 //!
@@ -46,11 +47,15 @@
 //! A hit at `t` lies (exactly) in the primitive's padded box and in some cell's closed box;
 //! that cell lists the primitive, and each of its axis indices is in the axis's range at
 //! time `t`, so the walk has visited it by the time its events reach `t`. The walk stops
-//! when the next event lies strictly after the cull distance (every unvisited cell enters
-//! later still), or when an axis's last cell is left (the ray is out of the grid). A
-//! primitive in several cells is offered once per cell, except that a mailbox of the last
-//! [`Grid::MAILBOX`] offered indices skips immediate repeats ([`super::nearest`] skips a repeat
-//! of its best anyway; a repeat is only a wasted test).
+//! when the next entry lies strictly after the cull distance (every unvisited cell enters
+//! later still: this is the widened *entry* of the next cells, not the exit of the current
+//! one, which lies a slack further and could pass over a hit at the cull distance in the
+//! next cell), or when an axis's last cell is left (the ray is out of the grid).
+//!
+//! A primitive in several cells is offered once per cell, except that a mailbox of the last
+//! [`Grid::MAILBOX`] offered indices skips repeats. Skipping is safe: the earlier offer was
+//! tested with a distance at least as far, and [`super::nearest`] keeps a tie's lower index
+//! either way (it skips a repeat of its best itself); a repeat is only a wasted test.
 
 use core::ops::ControlFlow;
 

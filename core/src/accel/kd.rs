@@ -22,8 +22,9 @@
 //! without output ([`KdTree::plan`]); [`KdTree::build`] into short buffers also reports
 //! the exact sizes it needs, in [`BuildError::BufferTooSmall`].
 //!
-//! Memory: one [`KdNode`] (16 bytes in `f32`, 24 in `f64`) for about every primitive,
-//! plus 4 bytes for every leaf a primitive's box reaches (typically 2 to 4 a primitive).
+//! Memory: a [`KdNode`] (16 bytes in `f32`, 24 in `f64`) per split and per leaf, plus 4
+//! bytes for every leaf a primitive's box reaches; over 300 small random boxes in `f64`
+//! (the accel tests' scene) about 110 bytes a primitive, against the BVH's 114.
 //!
 //! # Traversal and why it is exact
 //!

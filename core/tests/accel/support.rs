@@ -746,6 +746,12 @@ pub(crate) fn offers_per_ray(kind: AccelKind) -> (f64, f64) {
     let (_, boxes64) = box_scenes(11).swap_remove(0);
     let boxes: Vec<Option<Aabb<f64>>> = boxes64;
     let built = build(kind, &boxes);
+    eprintln!(
+        "{}: {} bytes over {} boxes",
+        kind.name(),
+        built.structure.memory(),
+        boxes.len()
+    );
     let scene = accel::scene_bounds(&boxes).unwrap();
     let mut rng = Rng(5);
     let (mut all, mut culled) = (0usize, 0usize);
