@@ -688,9 +688,10 @@ fn contract_in<R: Real>(
         let rb = accel::RayBox::new(&ray);
         let meets = |j: usize, cull: R| padded[j].and_then(|b| rb.interval(&b, R::ZERO, cull));
         // Every box the ray meets, by widened entry, for the adversarial mode.
-        let mut entries: Vec<R> = (0..boxes.len())
-            .filter_map(|j| meets(j, far).map(|(enter, _)| enter))
+        let met: Vec<usize> = (0..boxes.len())
+            .filter(|&j| meets(j, far).is_some())
             .collect();
+        let mut entries: Vec<R> = met.iter().map(|&j| meets(j, far).unwrap().0).collect();
         entries.sort_by(|a, b| a.partial_cmp(b).unwrap());
         for mode in 0..4 {
             let mut seen = vec![false; boxes.len()];
@@ -716,7 +717,8 @@ fn contract_in<R: Real>(
                 }
                 core::ops::ControlFlow::Continue(cull)
             });
-            for j in 0..boxes.len() {
+            // A box the ray misses before `far` is missed before any nearer cull.
+            for &j in &met {
                 assert!(
                     seen[j] || meets(j, cull).is_none(),
                     "{} ({}, scene {name}, mode {mode}): ray {k} {ray:?} meets box {j} \
