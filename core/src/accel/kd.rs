@@ -498,6 +498,25 @@ fn choose_split<R: Real>(
     if !(area > 0.0) {
         return None;
     }
+    let bin = |x: f64, axis: usize| -> usize {
+        let (lo, extent) = (reg.min.axis(axis), reg.max.axis(axis) - reg.min.axis(axis));
+        let k = (x - lo) / extent * BINS as f64;
+        if k >= 0.0 {
+            (k as usize).min(BINS - 1)
+        } else {
+            0
+        }
+    };
+    // One pass over the items bins all three axes (each padded box computed once).
+    let mut starts = [[0usize; BINS]; 3];
+    let mut ends = [[0usize; BINS]; 3];
+    for &i in items {
+        let b = boxed(i).to_f64();
+        for axis in 0..3 {
+            starts[axis][bin(b.min.axis(axis), axis)] += 1;
+            ends[axis][bin(b.max.axis(axis), axis)] += 1;
+        }
+    }
     let mut best: Option<(f64, usize, R)> = None;
     for axis in 0..3 {
         let (lo, hi) = (reg.min.axis(axis), reg.max.axis(axis));
@@ -505,21 +524,7 @@ fn choose_split<R: Real>(
         if !(extent > 0.0) {
             continue;
         }
-        let bin = |x: f64| -> usize {
-            let k = (x - lo) / extent * BINS as f64;
-            if k >= 0.0 {
-                (k as usize).min(BINS - 1)
-            } else {
-                0
-            }
-        };
-        let mut starts = [0usize; BINS];
-        let mut ends = [0usize; BINS];
-        for &i in items {
-            let b = boxed(i).to_f64();
-            starts[bin(b.min.axis(axis))] += 1;
-            ends[bin(b.max.axis(axis))] += 1;
-        }
+        let (starts, ends) = (&starts[axis], &ends[axis]);
         let (mut left, mut ended) = (0usize, 0usize);
         for k in 1..BINS {
             left += starts[k - 1];
