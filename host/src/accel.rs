@@ -79,6 +79,17 @@ enum Storage<R> {
         nodes: Vec<accel::BvhNode<R>>,
         indices: Vec<u32>,
     },
+    Grid {
+        cells: Vec<u32>,
+        indices: Vec<u32>,
+        bounds: Aabb<R>,
+        resolution: [u32; 3],
+    },
+    Kd {
+        nodes: Vec<accel::KdNode<R>>,
+        indices: Vec<u32>,
+        bounds: Aabb<R>,
+    },
     Bsp {
         nodes: Vec<accel::BspNode<R>>,
         indices: Vec<u32>,
@@ -124,6 +135,25 @@ impl<R: Real> Built<R> {
                 indices.truncate(used_indices);
                 Storage::Bvh { nodes, indices }
             }
+            AccelKind::Grid => Self::grid_storage(boxes, None)?,
+            AccelKind::Kd => {
+                let bounded = boxes.iter().flatten().count();
+                let mut scratch = vec![0; accel::KdTree::<R>::scratch_len(bounded)];
+                let cap = accel::KdTree::<R>::plan(boxes, &mut scratch)?;
+                let mut nodes = vec![accel::KdNode::leaf(0, 0); cap.nodes];
+                let mut indices = vec![0; cap.indices];
+                let (used_nodes, used_indices, bounds) = {
+                    let kd = accel::KdTree::build(boxes, &mut nodes, &mut indices, &mut scratch)?;
+                    (kd.nodes.len(), kd.indices.len(), kd.bounds)
+                };
+                nodes.truncate(used_nodes);
+                indices.truncate(used_indices);
+                Storage::Kd {
+                    nodes,
+                    indices,
+                    bounds,
+                }
+            }
             AccelKind::Bsp => {
                 let (n_nodes, n_indices) = accel::Bsp::<R>::capacity(boxes.len());
                 let mut nodes = vec![accel::BspNode::new(Vec3::ZERO, R::ZERO, 0, 0); n_nodes];
@@ -157,9 +187,6 @@ impl<R: Real> Built<R> {
                     bounds,
                 }
             }
-            other => {
-                return Err(BuildError::Unsupported { kind: other.name() });
-            }
         };
         Ok(Self {
             storage,
@@ -168,11 +195,60 @@ impl<R: Real> Built<R> {
         })
     }
 
+    /// A uniform grid with about `density` cells a primitive (the core's default when
+    /// `None`): the cell-size trade-off of `docs/acceleration.md`.
+    pub fn grid(boxes: &[Option<Aabb<R>>], density: Option<f64>) -> Result<Self, BuildError> {
+        let started = Instant::now();
+        let mut built = Self::build(AccelKind::None, boxes)?;
+        built.storage = Self::grid_storage(boxes, density)?;
+        let mut unbounded = vec![0; boxes.len()];
+        let n = accel::unbounded_into(boxes, &mut unbounded)
+            .map(<[u32]>::len)
+            .unwrap_or(0);
+        unbounded.truncate(n);
+        built.unbounded = unbounded;
+        built.build_time = started.elapsed();
+        Ok(built)
+    }
+
+    fn grid_storage(
+        boxes: &[Option<Aabb<R>>],
+        density: Option<f64>,
+    ) -> Result<Storage<R>, BuildError> {
+        let plan = match density {
+            Some(d) => accel::Grid::<R>::plan_with_density(boxes, d)?,
+            None => accel::Grid::<R>::plan(boxes)?,
+        };
+        let mut cells = vec![0; plan.cells_len];
+        let mut indices = vec![0; plan.indices_len];
+        let (bounds, resolution) = {
+            let grid = accel::Grid::build(boxes, &plan, &mut cells, &mut indices)?;
+            (grid.bounds, grid.resolution)
+        };
+        Ok(Storage::Grid {
+            cells,
+            indices,
+            bounds,
+            resolution,
+        })
+    }
+
     /// The core's view of the structure.
     pub fn accel(&self) -> Accel<'_, R> {
         let structure = match &self.storage {
             Storage::None => return Accel::NONE,
             Storage::Bvh { nodes, indices } => Structure::Bvh(accel::Bvh::new(nodes, indices)),
+            Storage::Grid {
+                cells,
+                indices,
+                bounds,
+                resolution,
+            } => Structure::Grid(accel::Grid::new(*bounds, *resolution, cells, indices)),
+            Storage::Kd {
+                nodes,
+                indices,
+                bounds,
+            } => Structure::Kd(accel::KdTree::new(*bounds, nodes, indices)),
             Storage::Bsp {
                 nodes,
                 indices,
@@ -192,6 +268,8 @@ impl<R: Real> Built<R> {
         match self.storage {
             Storage::None => AccelKind::None,
             Storage::Bvh { .. } => AccelKind::Bvh,
+            Storage::Grid { .. } => AccelKind::Grid,
+            Storage::Kd { .. } => AccelKind::Kd,
             Storage::Bsp { .. } => AccelKind::Bsp,
             Storage::Bih { .. } => AccelKind::Bih,
         }

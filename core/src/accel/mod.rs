@@ -32,6 +32,10 @@ mod bounding;
 mod bsp;
 #[cfg(feature = "accel-bvh")]
 mod bvh;
+#[cfg(feature = "accel-grid")]
+mod grid;
+#[cfg(feature = "accel-kd")]
+mod kd;
 mod ray_box;
 
 #[cfg(feature = "accel-bih")]
@@ -43,6 +47,10 @@ pub use bounding::{BoundingKind, BoundingVolume};
 pub use bsp::{Bsp, BspNode, PlaneHint};
 #[cfg(feature = "accel-bvh")]
 pub use bvh::{Bvh, BvhNode};
+#[cfg(feature = "accel-grid")]
+pub use grid::{Grid, GridPlan};
+#[cfg(feature = "accel-kd")]
+pub use kd::{KdCapacity, KdNode, KdTree};
 pub use ray_box::{RayBox, padded};
 
 use core::marker::PhantomData;
@@ -117,6 +125,12 @@ pub enum Structure<'a, R> {
     /// A bounding interval hierarchy built as rays reach its nodes, shared by threads.
     #[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
     LazyBih(&'a LazyBih<'a, R>),
+    /// A uniform grid.
+    #[cfg(feature = "accel-grid")]
+    Grid(Grid<'a, R>),
+    /// A kd-tree.
+    #[cfg(feature = "accel-kd")]
+    Kd(KdTree<'a, R>),
     /// Keeps the type parameters when no structure is compiled in; never constructed.
     #[doc(hidden)]
     _Unused(PhantomData<&'a R>, core::convert::Infallible),
@@ -140,6 +154,10 @@ impl<R: Real> Structure<'_, R> {
             Self::Bih(_) => AccelKind::Bih,
             #[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
             Self::LazyBih(_) => AccelKind::Bih,
+            #[cfg(feature = "accel-grid")]
+            Self::Grid(_) => AccelKind::Grid,
+            #[cfg(feature = "accel-kd")]
+            Self::Kd(_) => AccelKind::Kd,
             Self::_Unused(_, never) => match *never {},
         }
     }
@@ -174,6 +192,10 @@ impl<R: Real> Structure<'_, R> {
             Self::Bih(s) => s.traverse(ray, t_max, visit),
             #[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
             Self::LazyBih(s) => s.traverse(ray, t_max, visit),
+            #[cfg(feature = "accel-grid")]
+            Self::Grid(s) => s.traverse(ray, t_max, visit),
+            #[cfg(feature = "accel-kd")]
+            Self::Kd(s) => s.traverse(ray, t_max, visit),
             Self::_Unused(_, never) => match *never {},
         }
     }
@@ -201,6 +223,10 @@ impl<R: Real> Structure<'_, R> {
             Self::Bih(s) => s.validate(count),
             #[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
             Self::LazyBih(s) => s.validate(count),
+            #[cfg(feature = "accel-grid")]
+            Self::Grid(s) => s.validate(count),
+            #[cfg(feature = "accel-kd")]
+            Self::Kd(s) => s.validate(count),
             Self::_Unused(_, never) => match *never {},
         }
     }
@@ -217,6 +243,10 @@ impl<R: Real> Structure<'_, R> {
             Self::Bih(s) => s.memory(),
             #[cfg(all(feature = "accel-bih", target_has_atomic = "32"))]
             Self::LazyBih(s) => s.memory(),
+            #[cfg(feature = "accel-grid")]
+            Self::Grid(s) => s.memory(),
+            #[cfg(feature = "accel-kd")]
+            Self::Kd(s) => s.memory(),
             Self::_Unused(_, never) => match *never {},
         }
     }
