@@ -330,6 +330,8 @@ pub enum BuildError {
     },
 }
 
+impl core::error::Error for BuildError {}
+
 impl core::fmt::Display for BuildError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {

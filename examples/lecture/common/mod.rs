@@ -9,6 +9,8 @@ use std::error::Error;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+pub(crate) mod cost;
+
 use cardray::{FnSink, Ray, Real, RenderStats, Rgb8, ScanlineSink, Vec3, whitted};
 use cardray_host::output::{AtomicPicture, PictureFormat};
 
