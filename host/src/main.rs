@@ -33,6 +33,9 @@ enum Command {
     Bake(BakeArgs),
     /// Chart error against cost for every number format, maths and sampling (PNG and CSV).
     Chart(cardray_host::chart::ChartArgs),
+    /// Chart every acceleration structure's cost per ray, build time and memory against
+    /// the number of primitives (PNG and CSV).
+    AccelChart(cardray_host::chart::accel::AccelChartArgs),
     /// Report what a scene needs: number format, capacities, stack, primitives, features.
     Analyze(cardray_host::analyze::AnalyzeArgs),
 }
@@ -178,6 +181,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Chart(args) => report(cardray_host::chart::run(&args)),
         Command::Analyze(args) => report(analyze::run(&args)),
+        Command::AccelChart(args) => report(cardray_host::chart::accel::run(&args)),
         Command::Render(args) => report(render_command(&args)),
         Command::Bake(args) => report(bake_command(&args)),
     }

@@ -245,6 +245,27 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
     Ok(())
 }
 
+/// Writes several files so that a failed run changes none of them: every file is first
+/// written whole to a temporary file beside it, and only when all are written are they
+/// renamed into place, one after another (a rename within a directory does not run out of
+/// space; should one still fail, the files renamed before it stay new).
+pub fn write_all_atomically(files: &[(&Path, &[u8])]) -> Result<(), OutputError> {
+    let mut written = Vec::with_capacity(files.len());
+    for &(path, bytes) in files {
+        let mut file = temp_beside(path)
+            .map_err(|e| OutputError::new(path, format!("cannot create a file there: {e}")))?;
+        file.write_all(bytes)
+            .and_then(|()| file.flush())
+            .map_err(|e| OutputError::new(path, e.to_string()))?;
+        written.push((path, file));
+    }
+    for (path, file) in written {
+        file.persist(path)
+            .map_err(|e| OutputError::new(path, e.error.to_string()))?;
+    }
+    Ok(())
+}
+
 /// Reads a binary PPM (`P6`, maxval 255) into (width, height, pixel bytes); for tests and
 /// tools that compare pictures.
 pub fn read_ppm(bytes: &[u8]) -> Option<(u32, u32, &[u8])> {

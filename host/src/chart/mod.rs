@@ -19,6 +19,7 @@ use crate::qemu::{self, Firmware, FirmwareRun};
 use crate::render::{Job, MinraySettings};
 use crate::scene_file::{self, AnyScene, SceneFile, WorldFile};
 
+pub mod accel;
 pub mod csv;
 pub mod measure;
 pub mod pareto;

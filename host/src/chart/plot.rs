@@ -8,7 +8,7 @@ use crate::formats::{Format, Maths};
 use crate::output::write_atomically;
 
 /// Registers the embedded font under plotters' default family, once.
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         use plotters::style::FontStyle;
@@ -124,7 +124,7 @@ pub fn draw_chart(
 }
 
 /// An axis number without needless digits: `0.001`, `2.5`, `300`, `12k`, `3.4M`.
-fn compact(v: f64) -> String {
+pub(crate) fn compact(v: f64) -> String {
     let a = v.abs();
     if a >= 1e6 {
         format!("{}M", trim(v / 1e6))
