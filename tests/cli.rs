@@ -407,6 +407,18 @@ fn every_example_scene_bakes_to_a_generated_rust_file() {
             "--size",
             "16",
         ]);
+        let text = std::fs::read_to_string(scene).unwrap();
+        if text.contains("shape = \"mesh\"") {
+            // Not yet: refused with the object's line, and no file written.
+            assert!(!out.status.success(), "{}", scene.display());
+            assert!(
+                stderr(&out).contains("meshes cannot be baked yet"),
+                "{}",
+                stderr(&out)
+            );
+            assert!(!out_rs.exists());
+            continue;
+        }
         assert!(
             out.status.success(),
             "{}: {}",
@@ -616,4 +628,71 @@ fn an_output_over_an_input_is_refused_and_the_input_kept() {
         assert!(!png.exists(), "{args:?}");
     }
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 3);
+}
+
+#[test]
+fn bench_rays_prints_one_line_of_figures() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = dir.path().join("tetra.obj");
+    // A tetrahedron and one zero-area triangle (skipped, and counted).
+    std::fs::write(
+        &obj,
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 2 0 0\n\
+         f 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\nf 1 2 5\n",
+    )
+    .unwrap();
+    let out = cardray(&["bench-rays", path_str(&obj), "--size", "8", "--subdiv", "1"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let line = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(line.lines().count(), 1, "{line}");
+    let field = |key: &str| -> String {
+        line.split_whitespace()
+            .find_map(|w| w.strip_prefix(&format!("{key}=")))
+            .unwrap_or_else(|| panic!("no {key}= in {line}"))
+            .to_owned()
+    };
+    assert!(line.starts_with("cardray triangles="), "{line}");
+    assert_eq!(field("triangles"), "16");
+    assert_eq!(field("skipped"), "4");
+    assert_eq!(field("size"), "8");
+    let hits: u64 = field("hits").parse().unwrap();
+    let lit: u64 = field("lit").parse().unwrap();
+    assert!(hits > 0 && hits <= 64 && lit <= hits, "{line}");
+    assert!(field("reps").parse::<u32>().unwrap() >= 1);
+    assert!(field("sum_t").parse::<f64>().unwrap() > 0.0);
+    assert!(field("Mrays_per_s").parse::<f64>().unwrap() > 0.0);
+    field("build_ms").parse::<f64>().unwrap();
+    assert!(
+        line.trim_end()
+            .ends_with("(primary+shadow, 1 thread, accel bvh)"),
+        "{line}"
+    );
+    // Linear search on two threads sees the same hits.
+    let out = cardray(&[
+        "bench-rays",
+        path_str(&obj),
+        "--size",
+        "8",
+        "--subdiv",
+        "1",
+        "--accel",
+        "none",
+        "--threads",
+        "2",
+    ]);
+    let other = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        other.contains(&format!(" hits={hits} lit={lit} ")),
+        "{other}"
+    );
+    assert!(other.contains("2 threads, accel none)"), "{other}");
+    // A bad OBJ is an error with its line, not a panic.
+    std::fs::write(&obj, "v 0 0 0\nf 1 2 3\n").unwrap();
+    let out = cardray(&["bench-rays", path_str(&obj), "--size", "8"]);
+    assert!(!out.status.success());
+    assert!(
+        stderr(&out).contains("tetra.obj:2: face names vertex 2"),
+        "{}",
+        stderr(&out)
+    );
 }

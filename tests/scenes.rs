@@ -33,7 +33,7 @@ use cardray_host::parallel::{Threads, render_pixels};
 use cardray_host::scene_file::{self, AnyScene, WorldFile};
 
 /// The example scenes with golden images.
-const SCENES: [&str; 7] = [
+const SCENES: [&str; 8] = [
     "cornell",
     "primitives",
     "transforms",
@@ -41,6 +41,7 @@ const SCENES: [&str; 7] = [
     "dof",
     "soft-shadows",
     "whitted",
+    "bunny",
 ];
 
 /// Golden pictures are this wide; the height keeps the scene's aspect ratio.
@@ -201,6 +202,11 @@ fn soft_shadows() {
 #[test]
 fn whitted() {
     check_golden("whitted");
+}
+
+#[test]
+fn bunny() {
+    check_golden("bunny");
 }
 
 #[test]

@@ -199,6 +199,18 @@ pub fn world_requirements(file: &WorldFile) -> Requirements {
             polygon_vertices.iter().copied().max().unwrap_or(0),
         );
     }
+    if !file.meshes.is_empty() {
+        let sum =
+            |f: fn(&crate::scene_file::MeshFile) -> usize| file.meshes.iter().map(f).sum::<usize>();
+        r.capacity("mesh triangles (all meshes)", sum(|m| m.triangles.len()));
+        r.capacity("mesh vertices (all meshes)", sum(|m| m.positions.len()));
+        let skipped = sum(|m| m.skipped);
+        if skipped > 0 {
+            r.notes.push(format!(
+                "{skipped} zero-area mesh triangles were skipped (see the render summary)"
+            ));
+        }
+    }
     r.capacity("lights", file.lights.len());
     let used: BTreeSet<usize> = file.objects.iter().map(|o| o.material).collect();
     r.capacity("materials", file.materials.len());
@@ -244,6 +256,17 @@ pub fn world_requirements(file: &WorldFile) -> Requirements {
             } => {
                 r.features
                     .insert("triangles with vertex normals".to_owned());
+            }
+            ShapeSpec::Mesh { mesh } => {
+                let smooth = file.meshes.get(mesh).is_some_and(|m| m.smooth);
+                r.features.insert(
+                    if smooth {
+                        "meshes shaded smoothly (vertex normals)"
+                    } else {
+                        "meshes shaded flat"
+                    }
+                    .to_owned(),
+                );
             }
             ShapeSpec::Polygon { rule, .. } => {
                 r.features.insert(

@@ -169,6 +169,21 @@ pub fn bake_world(file: &WorldFile, options: &WorldBakeOptions) -> Result<String
             max: MAX_DEPTH,
         }));
     }
+    if let Some(i) = file
+        .objects
+        .iter()
+        .position(|o| matches!(o.shape, ShapeSpec::Mesh { .. }))
+    {
+        return Err(SceneFileError {
+            path: file.path.clone(),
+            line: file.object_line(i),
+            message: format!(
+                "object {} (mesh): meshes cannot be baked yet (render the scene with \
+                 `cardray render`, or use triangles)",
+                i + 1
+            ),
+        });
+    }
     with_format(options.real, options.math, BakeJob::World(file, options))
 }
 
@@ -442,6 +457,8 @@ fn shape_literal<R: HostReal>(shape: &ShapeSpec<R>) -> String {
                 three(vertices)
             )
         }
+        // `bake_world` refuses meshes before it gets here.
+        ShapeSpec::Mesh { .. } => "compile_error!(\"meshes cannot be baked yet\")".to_owned(),
         ShapeSpec::Polygon { vertices, rule } => {
             let rule = match rule {
                 FillRule::Convex => "Convex",

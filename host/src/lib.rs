@@ -6,6 +6,8 @@
 //! - [`formats`] turns `--real` and `--math` into the core's number types.
 //! - [`render`] renders a loaded scene of either renderer in any of them; [`parallel`]
 //!   renders rows on every core, [`output`] writes pictures and other files atomically.
+//! - [`obj`] reads Wavefront OBJ meshes (`shape = "mesh"`, `cardray bench-rays`), and
+//!   [`bench_rays`] times camera and shadow rays at one, as the Embree anchor does.
 //! - [`accel`] builds acceleration structures into owned arrays and picks one for `auto`.
 //! - [`bake`] turns a scene file into Rust source (statics) for firmware.
 //! - [`analyze`] reports what a scene needs and what firmware can drop (`cardray analyze`).
@@ -15,8 +17,10 @@
 pub mod accel;
 pub mod analyze;
 pub mod bake;
+pub mod bench_rays;
 pub mod chart;
 pub mod formats;
+pub mod obj;
 pub mod output;
 pub mod parallel;
 pub mod qemu;

@@ -35,6 +35,8 @@ enum Command {
     Chart(cardray_host::chart::ChartArgs),
     /// Report what a scene needs: number format, capacities, stack, primitives, features.
     Analyze(cardray_host::analyze::AnalyzeArgs),
+    /// Time camera and shadow rays at an OBJ mesh, as the Embree anchor does (one line).
+    BenchRays(cardray_host::bench_rays::BenchRaysArgs),
 }
 
 #[derive(Debug, Args)]
@@ -178,6 +180,7 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Chart(args) => report(cardray_host::chart::run(&args)),
         Command::Analyze(args) => report(analyze::run(&args)),
+        Command::BenchRays(args) => report(cardray_host::bench_rays::run(&args)),
         Command::Render(args) => report(render_command(&args)),
         Command::Bake(args) => report(bake_command(&args)),
     }

@@ -31,6 +31,9 @@ pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> 
     }
     let format = PictureFormat::from_path(&args.output, args.ascii).map_err(|e| e.to_string())?;
     let settings = settings(args, file)?;
+    for line in mesh_warnings(file) {
+        eprintln!("cardray: warning: {line}");
+    }
     let threads = super::threads(args);
     let started = Instant::now();
     let accel = args.accel.unwrap_or(file.accel);
@@ -86,6 +89,22 @@ pub(crate) fn describe_accel(choice: Choice, report: &BuildReport) -> String {
         ));
     }
     line
+}
+
+/// `bunny.obj: skipped 2 of 3674 triangles (zero area)`, for each mesh that had any.
+pub(crate) fn mesh_warnings(file: &WorldFile) -> Vec<String> {
+    file.meshes
+        .iter()
+        .filter(|m| m.skipped > 0)
+        .map(|m| {
+            format!(
+                "{}: skipped {} of {} triangles (zero area)",
+                m.source.display(),
+                m.skipped,
+                m.file_triangles()
+            )
+        })
+        .collect()
 }
 
 /// Refuses the options that only lecture scenes take, for a minray scene.

@@ -17,7 +17,7 @@ pub struct ShapeKind {
 }
 
 /// Every shape kind, in the order reports list them.
-pub const SHAPE_KINDS: [ShapeKind; 7] = [
+pub const SHAPE_KINDS: [ShapeKind; 8] = [
     ShapeKind {
         name: "sphere",
         plural: "spheres",
@@ -59,6 +59,12 @@ pub const SHAPE_KINDS: [ShapeKind; 7] = [
         plural: "polygons",
         keys: &["vertices", "rule"],
         feature: Some("shape-polygon"),
+    },
+    ShapeKind {
+        name: "mesh",
+        plural: "meshes",
+        keys: &["file", "smooth"],
+        feature: Some("shape-mesh"),
     },
 ];
 

@@ -23,8 +23,9 @@ use cardray::SceneError;
 pub use minray::{SceneFile, parse_minray_header, parse_toml};
 pub use whitted::{
     BuildReport, DEFAULT_AOV, DEFAULT_DEPTH, DEFAULT_FOV, DEFAULT_LIGHT_SAMPLES, DEFAULT_MAX_DEPTH,
-    DEFAULT_SAMPLES, DEFAULT_SHININESS, DEFAULT_SIZE, DEFAULT_THRESHOLD, NamedMaterial, ObjectSpec,
-    ShapeSpec, StructureReport, WorldData, WorldFile, light_kind, parse_world_toml,
+    DEFAULT_SAMPLES, DEFAULT_SHININESS, DEFAULT_SIZE, DEFAULT_THRESHOLD, MeshArrays, MeshFile,
+    NamedMaterial, ObjectSpec, ShapeSpec, StructureReport, WorldData, WorldFile, light_kind,
+    parse_world_toml,
 };
 
 /// Why a scene file could not be read: the file, the line (1-based) when one is known, and

@@ -148,6 +148,11 @@ impl WorldFile {
         (line, message)
     }
 
+    /// The line object `index` (0-based) starts on.
+    pub fn object_line(&self, index: usize) -> Option<u32> {
+        self.lines.objects.get(index).map(|i| i.line)
+    }
+
     fn object_place(&self, index: usize) -> String {
         match self.objects.get(index) {
             Some(o) => format!("object {} ({})", index + 1, o.shape.kind()),
@@ -187,7 +192,7 @@ impl WorldFile {
 /// The key of an object a core reason is about: the first key the file wrote whose words
 /// the reason uses (vertex normals before vertices, before anything else).
 fn object_key(item: &Item, reason: &str) -> Option<&'static str> {
-    const WORDS: [(&str, &[&str]); 10] = [
+    const WORDS: [(&str, &[&str]); 11] = [
         ("normals", &["vertex normal"]),
         (
             "vertices",
@@ -208,6 +213,7 @@ fn object_key(item: &Item, reason: &str) -> Option<&'static str> {
         ("min", &["min"]),
         ("max", &["max"]),
         ("rule", &["rule", "convex"]),
+        ("file", &["mesh", "triangle"]),
     ];
     keyword_key(item, reason, &WORDS)
 }

@@ -9,6 +9,8 @@
 //! steps and [`locate`] turns core errors into the file's lines.
 
 mod locate;
+#[cfg(test)]
+mod mesh_tests;
 mod reader;
 mod schema;
 #[cfg(test)]
@@ -18,11 +20,12 @@ mod transform;
 use std::path::PathBuf;
 
 use cardray::shapes::{
-    AaBox, Cone, Cylinder, Extent, FillRule, Plane, Polygon, Shape, Sphere, Triangle,
+    AaBox, Cone, Cylinder, Extent, FillRule, Mesh, Plane, Polygon, Shape, Sphere, Triangle,
 };
 use cardray::{Real, Vec3, geom, whitted};
 
 use crate::accel::{Built, Choice};
+pub use crate::obj::MeshFile;
 use crate::shape_kinds::SHAPE_KINDS;
 use locate::WorldLines;
 pub use reader::parse_world_toml;
@@ -70,6 +73,9 @@ pub struct WorldFile {
     pub objects: Vec<ObjectSpec<f64>>,
     /// The vertex arrays polygons refer to ([`ShapeSpec::Polygon`]).
     pub vertex_arrays: Vec<Vec<Vec3<f64>>>,
+    /// The meshes objects refer to ([`ShapeSpec::Mesh`]), each OBJ file (and smoothing)
+    /// read once however many objects use it.
+    pub meshes: Vec<MeshFile>,
     lines: WorldLines,
 }
 
@@ -144,6 +150,11 @@ pub enum ShapeSpec<R> {
         /// Inside test.
         rule: FillRule,
     },
+    /// `Mesh::new(..)` of `meshes[mesh]`, with its own structure.
+    Mesh {
+        /// Index of the mesh.
+        mesh: usize,
+    },
 }
 
 impl<R: Real> ShapeSpec<R> {
@@ -157,16 +168,22 @@ impl<R: Real> ShapeSpec<R> {
             Self::Box { .. } => 4,
             Self::Triangle { .. } => 5,
             Self::Polygon { .. } => 6,
+            Self::Mesh { .. } => 7,
         };
         SHAPE_KINDS[row].name
     }
 
-    /// The core's shape, polygons borrowing their vertices from `vertex_arrays`.
+    /// The core's shape, polygons borrowing their vertices from `vertex_arrays`, meshes
+    /// referring to `meshes`.
     ///
     /// # Panics
-    /// If a polygon's vertex array index is out of range (a [`WorldData`] is always
-    /// consistent).
-    pub fn shape<'a>(&self, vertex_arrays: &'a [Vec<Vec3<R>>]) -> Shape<'a, R> {
+    /// If a polygon's vertex array or a mesh index is out of range (a [`WorldData`] is
+    /// always consistent).
+    pub fn shape<'a>(
+        &self,
+        vertex_arrays: &'a [Vec<Vec3<R>>],
+        meshes: &'a [Mesh<'a, R>],
+    ) -> Shape<'a, R> {
         match *self {
             Self::Sphere { centre, radius } => Shape::Sphere(Sphere::new(centre, radius)),
             Self::Plane { point, normal } => Shape::Plane(Plane::new(point, normal)),
@@ -179,6 +196,7 @@ impl<R: Real> ShapeSpec<R> {
             Self::Polygon { vertices, rule } => {
                 Shape::Polygon(Polygon::new(&vertex_arrays[vertices], rule))
             }
+            Self::Mesh { mesh } => Shape::Mesh(&meshes[mesh]),
         }
     }
 }
@@ -213,6 +231,7 @@ impl ShapeSpec<f64> {
                 normals: normals.map(|n| n.map(v)),
             },
             Self::Polygon { vertices, rule } => ShapeSpec::Polygon { vertices, rule },
+            Self::Mesh { mesh } => ShapeSpec::Mesh { mesh },
         }
     }
 }
@@ -242,23 +261,89 @@ pub struct WorldData<R> {
     pub lights: Vec<whitted::Light<R>>,
     /// The polygons' vertex arrays.
     pub vertex_arrays: Vec<Vec<Vec3<R>>>,
+    /// The meshes' arrays.
+    pub meshes: Vec<MeshArrays<R>>,
     /// The objects, in file order.
     pub objects: Vec<ObjectSpec<R>>,
 }
 
+/// A mesh's arrays in number format `R` ([`MeshFile`] converted).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshArrays<R> {
+    /// The vertices.
+    pub positions: Vec<Vec3<R>>,
+    /// One normal per vertex, or none (flat shading).
+    pub normals: Vec<Vec3<R>>,
+    /// The triangles.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl<R: Real> MeshArrays<R> {
+    /// The mesh in `R`, every number rounded once. A triangle that is sound in `f64` may
+    /// round to zero area (or a normal too small for the format) in a coarser one: it is
+    /// left out, as the file's zero-area ones were. One the format cannot hold at all (a
+    /// vertex beyond its range) is kept, and so is one already unsound in `f64`, for the
+    /// world's check to refuse with the reason.
+    pub fn from_file(m: &MeshFile) -> Self {
+        let positions: Vec<Vec3<R>> = m.positions.iter().copied().map(Vec3::from_f64).collect();
+        let normals: Vec<Vec3<R>> = m.normals.iter().copied().map(Vec3::from_f64).collect();
+        let triangles = m
+            .triangles
+            .iter()
+            .copied()
+            .filter(|&[a, b, c]| {
+                let p = |i: u32| positions[i as usize];
+                let t = Triangle::new([p(a), p(b), p(c)], None);
+                let q = |i: u32| m.positions[i as usize];
+                let sound_in_f64 = Triangle::new([q(a), q(b), q(c)], None).validate().is_ok();
+                let held = t.vertices.iter().all(|v| v.is_finite());
+                t.validate().is_ok() || !sound_in_f64 || !held
+            })
+            .collect();
+        Self {
+            positions,
+            normals,
+            triangles,
+        }
+    }
+
+    /// The core's mesh over these arrays (linear search).
+    pub fn mesh(&self) -> Mesh<'_, R> {
+        Mesh::new(&self.positions, &self.normals, &self.triangles)
+    }
+}
+
 impl<R: Real> WorldData<R> {
-    /// Builds the objects (polygons borrowing [`Self::vertex_arrays`]) and the structure
-    /// `accel` resolves to over them, and calls `f` with the world and what was built.
+    /// Builds each mesh's structure over its triangles and the objects (polygons
+    /// borrowing [`Self::vertex_arrays`], meshes [`Self::meshes`]), then the structure
+    /// `accel` resolves to over the objects, and calls `f` with the world and what was
+    /// built.
     pub fn with_world<T>(
         &self,
         accel: Choice,
         f: impl FnOnce(&whitted::World<'_, R>, &BuildReport) -> T,
     ) -> T {
+        let mesh_structures: Vec<Built<R>> = self
+            .meshes
+            .iter()
+            .map(|m| {
+                let mut boxes = vec![None; m.triangles.len()];
+                m.mesh().triangle_boxes(&mut boxes);
+                let kind = accel.resolve(boxes.iter().flatten().count());
+                Built::build(kind, &boxes).unwrap_or_else(|_| Built::none())
+            })
+            .collect();
+        let meshes: Vec<Mesh<'_, R>> = self
+            .meshes
+            .iter()
+            .zip(&mesh_structures)
+            .map(|(m, built)| m.mesh().with_accel(built.accel()))
+            .collect();
         let objects: Vec<whitted::Object<'_, R>> = self
             .objects
             .iter()
             .map(|o| whitted::Object {
-                shape: o.shape.shape(&self.vertex_arrays),
+                shape: o.shape.shape(&self.vertex_arrays, &meshes),
                 transform: o.transform,
                 material: o.material,
             })
@@ -270,7 +355,12 @@ impl<R: Real> WorldData<R> {
         let built = Built::build(kind, &boxes).unwrap_or_else(|_| Built::none());
         let report = BuildReport {
             objects: built_report(&built, objects.len()),
-            meshes: Vec::new(),
+            meshes: self
+                .meshes
+                .iter()
+                .zip(&mesh_structures)
+                .map(|(m, built)| built_report(built, m.triangles.len()))
+                .collect(),
         };
         let world = whitted::World::new(
             &objects,
@@ -290,7 +380,7 @@ impl<R: Real> WorldData<R> {
 pub struct BuildReport {
     /// The structure over the world's objects.
     pub objects: StructureReport,
-    /// The structure inside each mesh, in object order.
+    /// The structure inside each mesh, in the order the file first uses them.
     pub meshes: Vec<StructureReport>,
 }
 
@@ -398,6 +488,7 @@ impl WorldFile {
                 .iter()
                 .map(|a| a.iter().copied().map(v).collect())
                 .collect(),
+            meshes: self.meshes.iter().map(MeshArrays::from_file).collect(),
             objects: self
                 .objects
                 .iter()

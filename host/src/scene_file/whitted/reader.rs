@@ -1,8 +1,9 @@
 //! Reading a lecture scene's tables into a [`WorldFile`], checking every key on the way: the
 //! lecture's own methods of the shared TOML [`Reader`].
 
+use std::collections::HashMap;
 use std::ops::Range;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use cardray::shapes::{Extent, FillRule};
 use cardray::{Vec3, whitted};
@@ -14,8 +15,8 @@ use super::schema::{
 };
 use super::{
     DEFAULT_AOV, DEFAULT_DEPTH, DEFAULT_FOV, DEFAULT_LIGHT_SAMPLES, DEFAULT_MAX_DEPTH,
-    DEFAULT_SAMPLES, DEFAULT_SHININESS, DEFAULT_SIZE, DEFAULT_THRESHOLD, NamedMaterial, ObjectSpec,
-    ShapeSpec, WorldFile,
+    DEFAULT_SAMPLES, DEFAULT_SHININESS, DEFAULT_SIZE, DEFAULT_THRESHOLD, MeshFile, NamedMaterial,
+    ObjectSpec, ShapeSpec, WorldFile,
 };
 use crate::accel::Choice;
 use crate::scene_file::SceneFileError;
@@ -85,8 +86,9 @@ pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileE
 
     let mut objects = Vec::with_capacity(doc.object.len());
     let mut vertex_arrays = Vec::new();
+    let mut meshes = Meshes::default();
     for (i, table) in doc.object.iter().enumerate() {
-        let (object, item) = r.object(i, table, &materials, &mut vertex_arrays)?;
+        let (object, item) = r.object(i, table, &materials, &mut vertex_arrays, &mut meshes)?;
         objects.push(object);
         lines.objects.push(item);
     }
@@ -102,9 +104,18 @@ pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileE
         lights,
         objects,
         vertex_arrays,
+        meshes: meshes.files,
         lines,
     }
     .checked()
+}
+
+/// The meshes read so far, and which OBJ file (and smoothing) each came from, so a file
+/// two objects use is read once.
+#[derive(Default)]
+struct Meshes {
+    files: Vec<MeshFile>,
+    index: HashMap<(PathBuf, bool), usize>,
 }
 
 impl Reader<'_> {
@@ -556,6 +567,7 @@ impl Reader<'_> {
         table: &Spanned<ObjectTable>,
         materials: &[NamedMaterial],
         vertex_arrays: &mut Vec<Vec<Vec3<f64>>>,
+        meshes: &mut Meshes,
     ) -> Result<(ObjectSpec<f64>, Item), SceneFileError> {
         let t = table.get_ref();
         let kind = t.shape.get_ref().as_str();
@@ -577,7 +589,7 @@ impl Reader<'_> {
             ));
         };
         let place = format!("object {} ({kind})", i + 1);
-        let spans: [(&'static str, Option<Range<usize>>); 10] = [
+        let spans: [(&'static str, Option<Range<usize>>); 12] = [
             ("centre", t.centre.as_ref().map(Spanned::span)),
             ("radius", t.radius.as_ref().map(Spanned::span)),
             ("point", t.point.as_ref().map(Spanned::span)),
@@ -588,6 +600,8 @@ impl Reader<'_> {
             ("vertices", t.vertices.as_ref().map(Spanned::span)),
             ("normals", t.normals.as_ref().map(Spanned::span)),
             ("rule", t.rule.as_ref().map(Spanned::span)),
+            ("file", t.file.as_ref().map(Spanned::span)),
+            ("smooth", t.smooth.as_ref().map(Spanned::span)),
         ];
         for (key, span) in &spans {
             if let Some(span) = span {
@@ -716,6 +730,18 @@ impl Reader<'_> {
                     rule,
                 }
             }
+            "mesh" => {
+                let Some(file) = &t.file else {
+                    return Err(self.fail(
+                        item.line,
+                        format!("{place}: a mesh needs file = \"...\" (a Wavefront OBJ file)"),
+                    ));
+                };
+                let smooth = t.smooth.as_ref().is_some_and(|s| *s.get_ref());
+                ShapeSpec::Mesh {
+                    mesh: self.mesh(file, smooth, &place, meshes)?,
+                }
+            }
             other => unreachable!("`{other}` is in SHAPE_KINDS but has no reader"),
         };
         let transform = match &t.transform {
@@ -730,5 +756,35 @@ impl Reader<'_> {
             },
             item,
         ))
+    }
+}
+
+impl Reader<'_> {
+    /// The index in `meshes` of the OBJ file `file` names (relative to the scene's
+    /// folder), read now unless an earlier object read it with the same smoothing.
+    fn mesh(
+        &self,
+        file: &Spanned<String>,
+        smooth: bool,
+        place: &str,
+        meshes: &mut Meshes,
+    ) -> Result<usize, SceneFileError> {
+        let obj = self
+            .path
+            .parent()
+            .unwrap_or(Path::new(""))
+            .join(file.get_ref());
+        let key = (
+            std::fs::canonicalize(&obj).unwrap_or_else(|_| obj.clone()),
+            smooth,
+        );
+        if let Some(&k) = meshes.index.get(&key) {
+            return Ok(k);
+        }
+        let mesh = crate::obj::load(&obj, smooth)
+            .map_err(|e| self.fail(self.line(file), format!("{place}, file: {e}")))?;
+        meshes.files.push(mesh);
+        meshes.index.insert(key, meshes.files.len() - 1);
+        Ok(meshes.files.len() - 1)
     }
 }

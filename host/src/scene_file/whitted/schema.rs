@@ -118,6 +118,8 @@ pub(super) struct ObjectTable {
     pub(super) vertices: Option<NumberRows>,
     pub(super) normals: Option<NumberRows>,
     pub(super) rule: Option<Text>,
+    pub(super) file: Option<Text>,
+    pub(super) smooth: Option<Spanned<bool>>,
 }
 
 #[derive(Deserialize)]

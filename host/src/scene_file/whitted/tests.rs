@@ -625,10 +625,13 @@ fn shape_spec_kinds_are_the_tables_and_the_cores() {
             vertices: 0,
             rule: FillRule::NonZero,
         },
+        ShapeSpec::Mesh { mesh: 0 },
     ];
+    let triangles = [[0, 1, 2]];
+    let meshes = [cardray::shapes::Mesh::new(&arrays[0], &[], &triangles)];
     assert_eq!(specs.len(), SHAPE_KINDS.len());
     for (spec, row) in specs.iter().zip(&SHAPE_KINDS) {
         assert_eq!(spec.kind(), row.name);
-        assert_eq!(spec.shape(&arrays).kind(), row.name);
+        assert_eq!(spec.shape(&arrays, &meshes).kind(), row.name);
     }
 }
