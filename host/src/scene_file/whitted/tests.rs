@@ -193,7 +193,8 @@ material = "glass"
             "sphere", "plane", "cylinder", "cone", "box", "triangle", "polygon"
         ]
     );
-    assert_eq!(kinds, SHAPE_KINDS.map(|k| k.name));
+    // Every kind but the mesh, which needs an OBJ file beside the scene (mesh_tests.rs).
+    assert_eq!(kinds, SHAPE_KINDS.map(|k| k.name)[..SHAPE_KINDS.len() - 1]);
     assert_eq!(
         w.objects[0].shape,
         ShapeSpec::Sphere {
