@@ -38,6 +38,8 @@ enum Command {
     AccelChart(cardray_host::chart::accel::AccelChartArgs),
     /// Report what a scene needs: number format, capacities, stack, primitives, features.
     Analyze(cardray_host::analyze::AnalyzeArgs),
+    /// Time camera and shadow rays at an OBJ mesh, as the Embree anchor does (one line).
+    BenchRays(cardray_host::bench_rays::BenchRaysArgs),
 }
 
 #[derive(Debug, Args)]
@@ -182,6 +184,7 @@ fn main() -> ExitCode {
         Command::Chart(args) => report(cardray_host::chart::run(&args)),
         Command::Analyze(args) => report(analyze::run(&args)),
         Command::AccelChart(args) => report(cardray_host::chart::accel::run(&args)),
+        Command::BenchRays(args) => report(cardray_host::bench_rays::run(&args)),
         Command::Render(args) => report(render_command(&args)),
         Command::Bake(args) => report(bake_command(&args)),
     }

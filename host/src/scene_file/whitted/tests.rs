@@ -193,7 +193,8 @@ material = "glass"
             "sphere", "plane", "cylinder", "cone", "box", "triangle", "polygon"
         ]
     );
-    assert_eq!(kinds, SHAPE_KINDS.map(|k| k.name));
+    // Every kind but the mesh, which needs an OBJ file beside the scene (mesh_tests.rs).
+    assert_eq!(kinds, SHAPE_KINDS.map(|k| k.name)[..SHAPE_KINDS.len() - 1]);
     assert_eq!(
         w.objects[0].shape,
         ShapeSpec::Sphere {
@@ -625,10 +626,13 @@ fn shape_spec_kinds_are_the_tables_and_the_cores() {
             vertices: 0,
             rule: FillRule::NonZero,
         },
+        ShapeSpec::Mesh { mesh: 0 },
     ];
+    let triangles = [[0, 1, 2]];
+    let meshes = [cardray::shapes::Mesh::new(&arrays[0], &[], &triangles)];
     assert_eq!(specs.len(), SHAPE_KINDS.len());
     for (spec, row) in specs.iter().zip(&SHAPE_KINDS) {
         assert_eq!(spec.kind(), row.name);
-        assert_eq!(spec.shape(&arrays).kind(), row.name);
+        assert_eq!(spec.shape(&arrays, &meshes).kind(), row.name);
     }
 }
