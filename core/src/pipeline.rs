@@ -40,6 +40,18 @@ pub trait PixelRenderer {
     fn height(&self) -> u32;
     /// Pixel `(x, y)` and how many camera rays it took.
     fn pixel_and_samples(&self, x: u32, y: u32) -> (Rgb8, u32);
+
+    /// Row `y` into `row` (the width long), returning the camera rays it took: pixel by
+    /// pixel unless a renderer has a faster way to the same bytes.
+    fn render_row(&self, y: u32, row: &mut [Rgb8]) -> u64 {
+        let mut samples = 0;
+        for (x, pixel) in (0..self.width()).zip(row.iter_mut()) {
+            let (p, n) = self.pixel_and_samples(x, y);
+            *pixel = p;
+            samples += u64::from(n);
+        }
+        samples
+    }
 }
 
 /// What a render cost.
@@ -65,11 +77,7 @@ pub fn render_rows<P: PixelRenderer + ?Sized, S: ScanlineSink + ?Sized>(
         .ok_or(SceneError::RowBufferTooShort { width, len })?;
     let mut stats = RenderStats::default();
     for y in 0..source.height() {
-        for (x, pixel) in (0..width).zip(row.iter_mut()) {
-            let (p, n) = source.pixel_and_samples(x, y);
-            *pixel = p;
-            stats.samples += u64::from(n);
-        }
+        stats.samples += source.render_row(y, row);
         stats.pixels += u64::from(width);
         sink.write_scanline(y, row)
             .map_err(|error| RenderError::Sink { row: y, error })?;

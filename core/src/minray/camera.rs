@@ -105,6 +105,12 @@ impl<R: Real> Camera<R> {
         .unit()
     }
 
+    /// Half the width and height (integer halves) and the focal length in pixels: the
+    /// projection the lecture renderer's ID buffer inverts.
+    pub(crate) fn projection(&self) -> (i32, i32, R) {
+        (self.half_width, self.half_height, self.focal)
+    }
+
     /// The unit direction of the ray through pixel `(x, y)`.
     #[inline]
     pub fn ray_direction(&self, x: u32, y: u32) -> Vec3<R> {

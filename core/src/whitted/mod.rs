@@ -6,6 +6,7 @@
 //! [`Camera`]; every constructor is a `const fn`, so a world can be a `static`.
 
 mod camera;
+pub mod id_buffer;
 mod light;
 mod material;
 mod object;
@@ -15,6 +16,7 @@ mod tracer;
 mod world;
 
 pub use camera::{Camera, LookAt};
+pub use id_buffer::{FirstHit, Footprint, IdBuffer, IdRow, RowEntry};
 pub use light::{Light, MAX_LIGHT_SAMPLES};
 pub use material::Material;
 pub use object::Object;

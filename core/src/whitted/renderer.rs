@@ -1,13 +1,25 @@
 //! Rendering a [`World`]: camera rays per pixel by the chosen [`Sampling`], averaged.
 
 use super::camera::CameraRays;
+use super::id_buffer::{FirstHit, Footprint, IdBuffer, IdRow, RowEntry};
+use super::object::Object;
 use super::sampling::{PixelRng, Sampling, colour_difference};
 use super::tracer::Tracer;
 use super::world::{Settings, World};
 use crate::error::{RenderError, SceneError};
 use crate::output::{Rgb8, ScanlineSink};
 use crate::pipeline::{MAX_DEPTH, PixelRenderer, RenderStats, render_rows};
-use crate::{Real, Vec3};
+use crate::shapes::SurfaceHit;
+use crate::{Ray, Real, Vec3};
+
+/// How a camera ray's first hit is found: linear search (or the world's structure), or a
+/// row's candidates.
+trait FirstHitFn<'w, R: 'w>: FnMut(&Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {}
+
+impl<'w, R: 'w, F> FirstHitFn<'w, R> for F where
+    F: FnMut(&Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)>
+{
+}
 
 /// A world ready to render: checked, camera prepared.
 ///
@@ -54,19 +66,135 @@ impl<'w, R: Real> Renderer<'w, R> {
         self.camera.ray(x, y, sx, sy, lx, ly)
     }
 
-    /// One camera sample at `(x + sx, y + sy)`.
-    fn sample(&self, x: u32, y: u32, sx: R, sy: R, rng: &mut PixelRng) -> Vec3<R> {
+    /// One camera sample at `(x + sx, y + sy)`, its first hit found by `first`.
+    fn sample(
+        &self,
+        x: u32,
+        y: u32,
+        (sx, sy): (R, R),
+        rng: &mut PixelRng,
+        first: &mut impl FirstHitFn<'w, R>,
+    ) -> Vec3<R> {
         let (lx, ly) = (rng.next(), rng.next());
         let ray = self.camera.ray(x, y, sx, sy, lx, ly);
-        self.tracer.trace(&ray, self.settings.depth, rng)
+        if self.settings.depth == 0 {
+            return Vec3::ZERO;
+        }
+        let found = first(&ray);
+        self.tracer.shade(&ray, found, self.settings.depth, rng)
     }
 
     /// The colour of pixel `(x, y)` before quantisation, and the camera rays it took.
     pub fn radiance(&self, x: u32, y: u32) -> (Vec3<R>, u32) {
+        self.radiance_by(x, y, &mut |ray: &Ray<R>| self.tracer.nearest(ray))
+    }
+
+    /// Prepares the ID buffer of a frame ([`super::id_buffer`]): `footprints` needs one
+    /// entry per object ([`Footprint::EMPTY`] will do). Computed once; rows are then built
+    /// from it, on any number of threads.
+    pub fn id_buffer<'f>(
+        &self,
+        footprints: &'f mut [Footprint<R>],
+    ) -> Result<IdBuffer<'f, 'w, R>, SceneError> {
+        IdBuffer::new(
+            self.tracer.objects(),
+            &self.camera,
+            self.settings.width,
+            footprints,
+        )
+    }
+
+    /// [`Self::radiance`] of pixel `x` of `row` (built for this renderer's frame), camera
+    /// rays starting from the row's candidates: the same value.
+    pub fn radiance_in(&self, row: &IdRow<'_, R>, x: u32) -> (Vec3<R>, u32) {
+        self.radiance_by(x, row.y(), &mut |ray: &Ray<R>| {
+            self.tracer.nearest_in_row(row, x, ray, &mut ())
+        })
+    }
+
+    /// Renders row `row.y()` into `out` (at least the width long) from its candidates;
+    /// returns the camera rays it took.
+    pub fn render_row_in(&self, row: &IdRow<'_, R>, out: &mut [Rgb8]) -> u64 {
+        let mut samples = 0;
+        for (x, pixel) in (0..self.settings.width).zip(out.iter_mut()) {
+            let (c, n) = self.radiance_in(row, x);
+            *pixel = Rgb8::new(c.x.quantise(), c.y.quantise(), c.z.quantise());
+            samples += u64::from(n);
+        }
+        samples
+    }
+
+    /// Renders the whole picture as [`Self::render`] does (the same bytes), camera rays
+    /// starting from a per-row ID buffer: `footprints` and `entries` need one entry per
+    /// object, `best` one per pixel of a row.
+    pub fn render_id_buffer<S: ScanlineSink + ?Sized>(
+        &self,
+        row: &mut [Rgb8],
+        footprints: &mut [Footprint<R>],
+        entries: &mut [RowEntry],
+        best: &mut [u32],
+        sink: &mut S,
+    ) -> Result<RenderStats, RenderError<S::Error>> {
+        let width = self.settings.width;
+        let len = row.len();
+        let row = row
+            .get_mut(..width as usize)
+            .ok_or(SceneError::RowBufferTooShort { width, len })?;
+        let frame = self.id_buffer(footprints)?;
+        let mut stats = RenderStats::default();
+        for y in 0..self.settings.height {
+            let ids = frame.row(y, entries, best)?;
+            stats.samples += self.render_row_in(&ids, row);
+            stats.pixels += u64::from(width);
+            sink.write_scanline(y, row)
+                .map_err(|error| RenderError::Sink { row: y, error })?;
+        }
+        Ok(stats)
+    }
+
+    /// How many object tests the picture's camera rays make (shadow and secondary rays not
+    /// counted) when their first hit is found by `first_hit`; the buffers are as for
+    /// [`Self::render_id_buffer`] (unused for ray casting). For teaching: the counting is
+    /// kept out of the render's own path.
+    pub fn camera_ray_tests(
+        &self,
+        first_hit: FirstHit,
+        footprints: &mut [Footprint<R>],
+        entries: &mut [RowEntry],
+        best: &mut [u32],
+    ) -> Result<u64, SceneError> {
+        let mut tests = 0_u64;
+        match first_hit {
+            FirstHit::RayCast => {
+                for y in 0..self.settings.height {
+                    for x in 0..self.settings.width {
+                        self.radiance_by(x, y, &mut |ray: &Ray<R>| {
+                            self.tracer.nearest_counted(ray, &mut tests)
+                        });
+                    }
+                }
+            }
+            FirstHit::IdBuffer => {
+                let frame = self.id_buffer(footprints)?;
+                for y in 0..self.settings.height {
+                    let row = frame.row(y, entries, best)?;
+                    for x in 0..self.settings.width {
+                        self.radiance_by(x, y, &mut |ray: &Ray<R>| {
+                            self.tracer.nearest_in_row(&row, x, ray, &mut tests)
+                        });
+                    }
+                }
+            }
+        }
+        Ok(tests)
+    }
+
+    /// The colour of pixel `(x, y)` and its camera rays, first hits found by `first`.
+    fn radiance_by(&self, x: u32, y: u32, first: &mut impl FirstHitFn<'w, R>) -> (Vec3<R>, u32) {
         let mut rng = PixelRng::new(self.settings.seed, x, y);
         let half = R::from_f64(0.5);
         match self.settings.sampling {
-            Sampling::Centre => (self.sample(x, y, half, half, &mut rng), 1),
+            Sampling::Centre => (self.sample(x, y, (half, half), &mut rng, first), 1),
             Sampling::Regular { n } | Sampling::Jittered { n } => {
                 let jitter = matches!(self.settings.sampling, Sampling::Jittered { .. });
                 let inv = R::ONE / R::from_i32(n as i32);
@@ -80,7 +208,7 @@ impl<'w, R: Real> Renderer<'w, R> {
                         };
                         let sx = (R::from_i32(i as i32) + a) * inv;
                         let sy = (R::from_i32(j as i32) + b) * inv;
-                        sum = sum + self.sample(x, y, sx, sy, &mut rng);
+                        sum = sum + self.sample(x, y, (sx, sy), &mut rng, first);
                     }
                 }
                 (sum * (inv * inv), n * n)
@@ -88,10 +216,10 @@ impl<'w, R: Real> Renderer<'w, R> {
             Sampling::Adaptive { max_depth, .. } => {
                 let (zero, one) = (R::ZERO, R::ONE);
                 let corners = [
-                    self.sample(x, y, zero, zero, &mut rng),
-                    self.sample(x, y, one, zero, &mut rng),
-                    self.sample(x, y, zero, one, &mut rng),
-                    self.sample(x, y, one, one, &mut rng),
+                    self.sample(x, y, (zero, zero), &mut rng, first),
+                    self.sample(x, y, (one, zero), &mut rng, first),
+                    self.sample(x, y, (zero, one), &mut rng, first),
+                    self.sample(x, y, (one, one), &mut rng, first),
                 ];
                 let mut count = 4;
                 let c = self.adaptive(
@@ -103,6 +231,7 @@ impl<'w, R: Real> Renderer<'w, R> {
                     max_depth,
                     &mut rng,
                     &mut count,
+                    first,
                 );
                 (c, count)
             }
@@ -122,6 +251,7 @@ impl<'w, R: Real> Renderer<'w, R> {
         depth_left: u32,
         rng: &mut PixelRng,
         count: &mut u32,
+        first: &mut impl FirstHitFn<'w, R>,
     ) -> Vec3<R> {
         let quarter = R::from_f64(0.25);
         let mean = (c[0] + c[1] + c[2] + c[3]) * quarter;
@@ -136,7 +266,7 @@ impl<'w, R: Real> Renderer<'w, R> {
         let (ox, oy) = origin;
         let mut at = |sx: R, sy: R| {
             *count += 1;
-            self.sample(x, y, sx, sy, rng)
+            self.sample(x, y, (sx, sy), rng, first)
         };
         // The five new points: edge midpoints and the centre.
         let top = at(ox + h, oy);
@@ -153,7 +283,7 @@ impl<'w, R: Real> Renderer<'w, R> {
         ];
         let mut sum = Vec3::ZERO;
         for (o, corners) in quads {
-            sum = sum + self.adaptive(x, y, o, h, corners, d, rng, count);
+            sum = sum + self.adaptive(x, y, o, h, corners, d, rng, count, first);
         }
         sum * quarter
     }

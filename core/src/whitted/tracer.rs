@@ -12,6 +12,7 @@
 //! ```
 
 use super::camera::concentric_disc;
+use super::id_buffer::IdRow;
 use super::light::Light;
 use super::material::Material;
 use super::object::Object;
@@ -51,13 +52,51 @@ impl<'w, R: Real> Tracer<'w, R> {
 
     /// The nearest object on the ray with `0 < t`: linear search's answer (the lowest
     /// index among equally near objects), through the world's structure if it has one.
-    fn nearest(&self, ray: &Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {
+    pub(crate) fn nearest(&self, ray: &Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {
+        self.nearest_counted(ray, &mut ())
+    }
+
+    /// [`Self::nearest`], telling `tally` of every object test.
+    #[inline]
+    pub(crate) fn nearest_counted(
+        &self,
+        ray: &Ray<R>,
+        tally: &mut impl Tally,
+    ) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {
         let objects = self.objects;
         accel::nearest(&self.accel, objects.len(), ray, self.far, |i, t_max| {
+            tally.test();
             let hit = objects.get(i)?.intersect(ray, R::ZERO, t_max)?;
             Some((hit.t, hit))
         })
         .and_then(|(i, _, hit)| Some((objects.get(i)?, hit)))
+    }
+
+    /// The nearest object on a camera ray through pixel `x` of `row`: the same answer as
+    /// [`Self::nearest`], from the row's candidates.
+    #[inline]
+    pub(crate) fn nearest_in_row(
+        &self,
+        row: &IdRow<'_, R>,
+        x: u32,
+        ray: &Ray<R>,
+        tally: &mut impl Tally,
+    ) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {
+        if !row.is_active() {
+            return self.nearest_counted(ray, tally);
+        }
+        let objects = self.objects;
+        row.nearest(x, ray, self.far, |i, t_max| {
+            tally.test();
+            let hit = objects.get(i)?.intersect(ray, R::ZERO, t_max)?;
+            Some((hit.t, hit))
+        })
+        .and_then(|(i, _, hit)| Some((objects.get(i)?, hit)))
+    }
+
+    /// The objects.
+    pub(crate) fn objects(&self) -> &'w [Object<'w, R>] {
+        self.objects
     }
 
     /// Whether anything lies on the ray with `0 < t < t_max` (the cheap shadow test; the
@@ -74,7 +113,18 @@ impl<'w, R: Real> Tracer<'w, R> {
         if depth == 0 {
             return Vec3::ZERO;
         }
-        let Some((object, hit)) = self.nearest(ray) else {
+        self.shade(ray, self.nearest(ray), depth, rng)
+    }
+
+    /// The colour seen along `ray` (`depth >= 1` levels left) given its nearest hit.
+    pub(crate) fn shade(
+        &self,
+        ray: &Ray<R>,
+        found: Option<(&'w Object<'w, R>, SurfaceHit<R>)>,
+        depth: u32,
+        rng: &mut PixelRng,
+    ) -> Vec3<R> {
+        let Some((object, hit)) = found else {
             return self.background;
         };
         let Some(m) = self.materials.get(object.material) else {
@@ -206,5 +256,24 @@ fn stratified<R: Real>(n: u32, rng: &mut PixelRng, mut f: impl FnMut(R, R)) {
             let b = (R::from_i32(j as i32) + rng.next()) * inv;
             f(a, b);
         }
+    }
+}
+
+/// Counts object tests (of camera rays, for teaching); `()` counts nothing and costs
+/// nothing.
+pub(crate) trait Tally {
+    /// One object was tested.
+    fn test(&mut self);
+}
+
+impl Tally for () {
+    #[inline(always)]
+    fn test(&mut self) {}
+}
+
+impl Tally for u64 {
+    #[inline]
+    fn test(&mut self) {
+        *self += 1;
     }
 }

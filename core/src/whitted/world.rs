@@ -1,6 +1,7 @@
 //! The lecture's scene: objects of every primitive, materials, lights and a camera.
 
 use super::camera::Camera;
+use super::id_buffer::FirstHit;
 use super::light::Light;
 use super::material::Material;
 use super::object::Object;
@@ -278,6 +279,10 @@ pub struct Settings {
     pub sampling: Sampling,
     /// The random seed (jitter, lens and light samples).
     pub seed: u64,
+    /// How camera rays find their first hit (the bytes are the same either way; the ID
+    /// buffer needs the memory of [`super::Renderer::render_id_buffer`], so
+    /// [`super::Renderer::render`] always casts).
+    pub first_hit: FirstHit,
 }
 
 impl Settings {
@@ -289,6 +294,12 @@ impl Settings {
             depth: 5,
             sampling: Sampling::Centre,
             seed: 0,
+            first_hit: FirstHit::RayCast,
         }
+    }
+
+    /// The same settings with camera rays' first hits found by `first_hit`.
+    pub const fn with_first_hit(self, first_hit: FirstHit) -> Self {
+        Self { first_hit, ..self }
     }
 }
