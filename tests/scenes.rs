@@ -346,3 +346,108 @@ fn fast_maths_is_close_to_exact() {
         }
     }
 }
+
+/// The picture as RGB bytes, camera rays starting from the core's per-row ID buffer
+/// (`--first-hit id-buffer`), with the object tests its camera rays made and would have
+/// made ray casting.
+fn render_id_buffer<R: Real>(
+    file: &WorldFile,
+    settings: &whitted::Settings,
+) -> (Vec<u8>, u64, u64) {
+    file.data::<R>()
+        .with_world(Choice::Kind(AccelKind::None), |world, _| {
+            let settings = settings.with_first_hit(whitted::FirstHit::IdBuffer);
+            let renderer = whitted::Renderer::new(world, &settings).expect("the scene renders");
+            let n = world.objects.len();
+            let mut footprints = vec![whitted::Footprint::EMPTY; n];
+            let mut entries = vec![whitted::RowEntry::EMPTY; n];
+            let mut best = vec![0; settings.width as usize];
+            let mut row = vec![Rgb8::default(); settings.width as usize];
+            let mut pixels = Vec::new();
+            let mut sink = cardray::FnSink(|_y: u32, r: &[Rgb8]| {
+                pixels.extend_from_slice(r);
+                Ok::<(), std::convert::Infallible>(())
+            });
+            renderer
+                .render_id_buffer(
+                    &mut row,
+                    &mut footprints,
+                    &mut entries,
+                    &mut best,
+                    &mut sink,
+                )
+                .expect("the buffers fit");
+            let mut tests = |how| {
+                renderer
+                    .camera_ray_tests(how, &mut footprints, &mut entries, &mut best)
+                    .expect("the buffers fit")
+            };
+            let (cast, id) = (
+                tests(whitted::FirstHit::RayCast),
+                tests(whitted::FirstHit::IdBuffer),
+            );
+            (bytes(&pixels), id, cast)
+        })
+}
+
+/// The ID buffer gives ray casting's bytes on every example scene, in `f64` and `f32`
+/// (`cardray::whitted::id_buffer`: the same object, `t` and tie rule as linear search), at
+/// the golden size and sampling; its camera rays make fewer object tests (except where the
+/// camera has a lens, which falls back to ray casting).
+#[test]
+fn same_bytes_with_the_id_buffer() {
+    for name in SCENES {
+        let file = load(name);
+        let settings = small(&file);
+        for real in ["f64", "f32"] {
+            let (plain, (ids, id_tests, cast_tests)) = if real == "f64" {
+                (
+                    render::<f64>(&file, &settings, Threads::Count(2)),
+                    render_id_buffer::<f64>(&file, &settings),
+                )
+            } else {
+                (
+                    render::<f32>(&file, &settings, Threads::Count(2)),
+                    render_id_buffer::<f32>(&file, &settings),
+                )
+            };
+            assert!(
+                ids == plain,
+                "{name}: the ID buffer changes the {real} picture"
+            );
+            let lens = matches!(file.camera, whitted::Camera::LookAt(c) if c.aperture > 0.0);
+            assert!(
+                id_tests < cast_tests || (lens && id_tests == cast_tests),
+                "{name} ({real}): {id_tests} camera-ray tests with the ID buffer, {cast_tests} without"
+            );
+        }
+    }
+}
+
+/// `cardray render --first-hit id-buffer` goes through the host's row-parallel path: the
+/// same bytes as ray casting.
+#[test]
+fn same_bytes_with_the_id_buffer_on_threads() {
+    use cardray_host::render::Job;
+    for name in SCENES {
+        let file = load(name);
+        let settings = small(&file);
+        let pixels = |settings| {
+            let job = Job::World {
+                file: &file,
+                settings,
+                accel: Choice::Kind(AccelKind::None),
+            };
+            job.with_renderer(
+                cardray_host::formats::Format::F32,
+                Default::default(),
+                |r, _| render_pixels(r, Threads::Count(3)).0,
+            )
+            .expect("the scene renders")
+        };
+        assert!(
+            pixels(settings) == pixels(settings.with_first_hit(whitted::FirstHit::IdBuffer)),
+            "{name}: --first-hit id-buffer changes the picture"
+        );
+    }
+}

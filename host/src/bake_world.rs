@@ -232,8 +232,8 @@ pub(super) fn world_as<R: HostReal>(
         s,
         "pub const SETTINGS: cardray::whitted::Settings = cardray::whitted::Settings {{\n    \
          width: WIDTH,\n    height: HEIGHT,\n    depth: DEPTH,\n    sampling: {sampling},\n    \
-         seed: {},\n}};",
-        settings.seed
+         seed: {},\n    first_hit: cardray::whitted::FirstHit::{:?},\n}};",
+        settings.seed, settings.first_hit
     );
 
     // Materials, in file order (objects refer to them by index).

@@ -134,12 +134,22 @@ struct RenderArgs {
     /// (overrides `[render] accel`; default `auto`). Every choice gives the same bytes.
     #[arg(long, value_name = "KIND", value_parser = parse_accel)]
     accel: Option<Choice>,
+    /// Lecture scenes: how camera rays find their first hit, `ray-cast` (default) or
+    /// `id-buffer` (a per-row buffer of candidates). Both give the same bytes.
+    #[arg(long, value_name = "HOW", value_parser = parse_first_hit)]
+    first_hit: Option<cardray::whitted::FirstHit>,
     /// Write plain-text P3 instead of binary P6 (`.ppm` only).
     #[arg(long)]
     ascii: bool,
     /// Print nothing on success.
     #[arg(short, long)]
     quiet: bool,
+}
+
+/// `--first-hit HOW`: `ray-cast` or `id-buffer`.
+fn parse_first_hit(name: &str) -> Result<cardray::whitted::FirstHit, String> {
+    cardray::whitted::FirstHit::from_name(name)
+        .ok_or_else(|| format!("unknown first-hit method `{name}`, expected ray-cast or id-buffer"))
 }
 
 /// `--accel KIND`: one of [`Choice::NAMES`].

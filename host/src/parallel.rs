@@ -126,14 +126,8 @@ pub fn render_pixels<P: PixelRenderer + Sync + ?Sized>(
 
 /// Row `y` and the camera rays it took.
 fn render_row<P: PixelRenderer + ?Sized>(source: &P, width: u32, y: u32) -> (Vec<Rgb8>, u64) {
-    let mut samples = 0;
-    let row = (0..width)
-        .map(|x| {
-            let (p, n) = source.pixel_and_samples(x, y);
-            samples += u64::from(n);
-            p
-        })
-        .collect();
+    let mut row = vec![Rgb8::default(); width as usize];
+    let samples = source.render_row(y, &mut row);
     (row, samples)
 }
 

@@ -191,8 +191,50 @@ where
                 accel,
             } => file.data::<R>().with_world(accel, |world, report| {
                 let renderer = whitted::Renderer::new(world, &settings)?;
+                if settings.first_hit == whitted::FirstHit::IdBuffer {
+                    let mut footprints = vec![whitted::Footprint::EMPTY; world.objects.len()];
+                    let source = IdBuffered {
+                        renderer: &renderer,
+                        frame: renderer.id_buffer(&mut footprints)?,
+                        objects: world.objects.len(),
+                    };
+                    return Ok((self.then)(&source, &Built::World(report.clone())));
+                }
                 Ok((self.then)(&renderer, &Built::World(report.clone())))
             }),
+        }
+    }
+}
+
+/// A lecture renderer whose camera rays start from a per-row ID buffer (`--first-hit
+/// id-buffer`): each row builds its candidates in memory of its own, so rows may still be
+/// rendered on any thread. The same bytes as the renderer alone.
+struct IdBuffered<'r, 'f, 'w, R> {
+    renderer: &'r whitted::Renderer<'w, R>,
+    frame: whitted::IdBuffer<'f, 'w, R>,
+    objects: usize,
+}
+
+impl<R: cardray::Real> PixelRenderer for IdBuffered<'_, '_, '_, R> {
+    fn width(&self) -> u32 {
+        self.renderer.width()
+    }
+
+    fn height(&self) -> u32 {
+        self.renderer.height()
+    }
+
+    fn pixel_and_samples(&self, x: u32, y: u32) -> (cardray::Rgb8, u32) {
+        self.renderer.pixel_and_samples(x, y)
+    }
+
+    fn render_row(&self, y: u32, row: &mut [cardray::Rgb8]) -> u64 {
+        let mut entries = vec![whitted::RowEntry::EMPTY; self.objects];
+        let mut best = vec![0; self.width() as usize];
+        match self.frame.row(y, &mut entries, &mut best) {
+            Ok(ids) => self.renderer.render_row_in(&ids, row),
+            // Unreachable: the buffers are sized for the frame.
+            Err(_) => PixelRenderer::render_row(self.renderer, y, row),
         }
     }
 }

@@ -44,13 +44,14 @@ pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> 
     if !args.quiet {
         let per_pixel = stats.samples as f64 / stats.pixels.max(1) as f64;
         eprintln!(
-            "cardray: {scene} -> {} ({}x{}, {real}, phong, {}, depth {}, {threads}): {} camera \
-             rays, {per_pixel:.2} per pixel, in {:.2} s",
+            "cardray: {scene} -> {} ({}x{}, {real}, phong, {}, depth {}, first hit {}, \
+             {threads}): {} camera rays, {per_pixel:.2} per pixel, in {:.2} s",
             args.output.display(),
             settings.width,
             settings.height,
             describe_sampling(settings.sampling),
             settings.depth,
+            settings.first_hit.name(),
             stats.samples,
             started.elapsed().as_secs_f64()
         );
@@ -95,6 +96,7 @@ pub(crate) fn refuse_lecture_options(args: &RenderArgs) -> Result<(), String> {
         (args.samples.is_some(), "--samples"),
         (args.threshold.is_some(), "--threshold"),
         (args.seed.is_some(), "--seed"),
+        (args.first_hit.is_some(), "--first-hit"),
         (
             args.accel
                 .is_some_and(|a| a != Choice::Kind(cardray::accel::AccelKind::None)),
@@ -125,6 +127,9 @@ fn settings(args: &RenderArgs, file: &WorldFile) -> Result<whitted::Settings, St
     }
     if let Some(seed) = args.seed {
         s.seed = seed;
+    }
+    if let Some(first_hit) = args.first_hit {
+        s.first_hit = first_hit;
     }
     s.sampling = sampling(args, file.settings.sampling)?;
     Ok(s)

@@ -120,6 +120,7 @@ impl<'a> ChartScene<'a> {
                     depth: config.depth,
                     sampling: config.sampling,
                     seed: file.settings.seed,
+                    first_hit: file.settings.first_hit,
                 },
                 accel: file.accel,
             },
