@@ -139,7 +139,7 @@ fn main() -> Res {
         all_cast += t_cast;
         all_id += t_id;
         let picture = Canvas::from_fn(w, h, |x, y| cast[(y * w + x) as usize]);
-        panels.push((picture, format!("{name}")));
+        panels.push((picture, name.to_string()));
         panels.push((map, format!("{name} ids")));
     }
     // Panels of one size only (the scenes' aspect ratios differ): crop to the smallest.

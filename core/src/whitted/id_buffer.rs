@@ -686,7 +686,7 @@ mod tests {
         }
         let objects = &objects[..n];
         let materials = [Material::matte(v(Vec3::new(0.5, 0.5, 0.5)))];
-        let camera = if seed % 5 == 0 {
+        let camera = if seed.is_multiple_of(5) {
             Camera::Minray {
                 aov_degrees: rng.range(30.0, 100.0),
             }
