@@ -82,13 +82,14 @@ fn small(file: &WorldFile) -> whitted::Settings {
     s
 }
 
-/// The picture as RGB bytes, rendered on `threads` threads.
+/// The picture as RGB bytes, rendered on `threads` threads, with the structure `auto`
+/// picks (what `cardray render` does; every structure gives the same bytes).
 fn render<R: Real + Sync>(
     file: &WorldFile,
     settings: &whitted::Settings,
     threads: Threads,
 ) -> Vec<u8> {
-    render_with::<R>(file, settings, threads, Choice::Kind(AccelKind::None))
+    render_with::<R>(file, settings, threads, Choice::Auto)
 }
 
 /// The picture as RGB bytes, with the acceleration structure `accel`.
@@ -229,7 +230,6 @@ fn every_lecture_example_has_a_golden_test() {
     assert_eq!(found, listed);
 }
 
-/// Threads 1, 2, 3 and the reverse pixel order give the same bytes, for every scene.
 /// Every acceleration structure gives linear search's bytes on every example scene, in
 /// `f64` and `f32` (`cardray::accel`: same object, same `t`, same tie rule).
 #[test]
@@ -237,11 +237,14 @@ fn same_bytes_for_every_acceleration_structure() {
     for name in SCENES {
         let file = load(name);
         let mut settings = small(&file);
-        settings.width = 48;
-        settings.height = settings.height.min(48);
+        // The bunny's 3,674 triangles searched linearly are slow: a smaller picture.
+        let side = if name == "bunny" { 20 } else { 48 };
+        settings.width = side;
+        settings.height = settings.height.min(side);
         let threads = Threads::Count(2);
-        let plain64 = render::<f64>(&file, &settings, threads);
-        let plain32 = render::<f32>(&file, &settings, threads);
+        let linear = Choice::Kind(AccelKind::None);
+        let plain64 = render_with::<f64>(&file, &settings, threads, linear);
+        let plain32 = render_with::<f32>(&file, &settings, threads, linear);
         for kind in AccelKind::ALL {
             let accel = Choice::Kind(kind);
             assert!(
@@ -258,6 +261,7 @@ fn same_bytes_for_every_acceleration_structure() {
     }
 }
 
+/// Threads 1, 2, 3 and the reverse pixel order give the same bytes, for every scene.
 #[test]
 fn same_bytes_for_any_thread_count_and_order() {
     for name in SCENES {
@@ -350,5 +354,110 @@ fn fast_maths_is_close_to_exact() {
                 within * 100.0
             );
         }
+    }
+}
+
+/// The picture as RGB bytes, camera rays starting from the core's per-row ID buffer
+/// (`--first-hit id-buffer`), with the object tests its camera rays made and would have
+/// made ray casting.
+fn render_id_buffer<R: Real>(
+    file: &WorldFile,
+    settings: &whitted::Settings,
+) -> (Vec<u8>, u64, u64) {
+    file.data::<R>()
+        .with_world(Choice::Auto, |world, _| {
+            let settings = settings.with_first_hit(whitted::FirstHit::IdBuffer);
+            let renderer = whitted::Renderer::new(world, &settings).expect("the scene renders");
+            let n = world.objects.len();
+            let mut footprints = vec![whitted::Footprint::EMPTY; n];
+            let mut entries = vec![whitted::RowEntry::EMPTY; n];
+            let mut best = vec![0; settings.width as usize];
+            let mut row = vec![Rgb8::default(); settings.width as usize];
+            let mut pixels = Vec::new();
+            let mut sink = cardray::FnSink(|_y: u32, r: &[Rgb8]| {
+                pixels.extend_from_slice(r);
+                Ok::<(), std::convert::Infallible>(())
+            });
+            renderer
+                .render_id_buffer(
+                    &mut row,
+                    &mut footprints,
+                    &mut entries,
+                    &mut best,
+                    &mut sink,
+                )
+                .expect("the buffers fit");
+            let mut tests = |how| {
+                renderer
+                    .camera_ray_tests(how, &mut footprints, &mut entries, &mut best)
+                    .expect("the buffers fit")
+            };
+            let (cast, id) = (
+                tests(whitted::FirstHit::RayCast),
+                tests(whitted::FirstHit::IdBuffer),
+            );
+            (bytes(&pixels), id, cast)
+        })
+}
+
+/// The ID buffer gives ray casting's bytes on every example scene, in `f64` and `f32`
+/// (`cardray::whitted::id_buffer`: the same object, `t` and tie rule as linear search), at
+/// the golden size and sampling; its camera rays make fewer object tests (except where the
+/// camera has a lens, which falls back to ray casting).
+#[test]
+fn same_bytes_with_the_id_buffer() {
+    for name in SCENES {
+        let file = load(name);
+        let settings = small(&file);
+        for real in ["f64", "f32"] {
+            let (plain, (ids, id_tests, cast_tests)) = if real == "f64" {
+                (
+                    render::<f64>(&file, &settings, Threads::Count(2)),
+                    render_id_buffer::<f64>(&file, &settings),
+                )
+            } else {
+                (
+                    render::<f32>(&file, &settings, Threads::Count(2)),
+                    render_id_buffer::<f32>(&file, &settings),
+                )
+            };
+            assert!(
+                ids == plain,
+                "{name}: the ID buffer changes the {real} picture"
+            );
+            let lens = matches!(file.camera, whitted::Camera::LookAt(c) if c.aperture > 0.0);
+            assert!(
+                id_tests < cast_tests || (lens && id_tests == cast_tests),
+                "{name} ({real}): {id_tests} camera-ray tests with the ID buffer, {cast_tests} without"
+            );
+        }
+    }
+}
+
+/// `cardray render --first-hit id-buffer` goes through the host's row-parallel path: the
+/// same bytes as ray casting.
+#[test]
+fn same_bytes_with_the_id_buffer_on_threads() {
+    use cardray_host::render::Job;
+    for name in SCENES {
+        let file = load(name);
+        let settings = small(&file);
+        let pixels = |settings| {
+            let job = Job::World {
+                file: &file,
+                settings,
+                accel: Choice::Auto,
+            };
+            job.with_renderer(
+                cardray_host::formats::Format::F32,
+                Default::default(),
+                |r, _| render_pixels(r, Threads::Count(3)).0,
+            )
+            .expect("the scene renders")
+        };
+        assert!(
+            pixels(settings) == pixels(settings.with_first_hit(whitted::FirstHit::IdBuffer)),
+            "{name}: --first-hit id-buffer changes the picture"
+        );
     }
 }
