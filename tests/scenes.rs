@@ -364,40 +364,39 @@ fn render_id_buffer<R: Real>(
     file: &WorldFile,
     settings: &whitted::Settings,
 ) -> (Vec<u8>, u64, u64) {
-    file.data::<R>()
-        .with_world(Choice::Auto, |world, _| {
-            let settings = settings.with_first_hit(whitted::FirstHit::IdBuffer);
-            let renderer = whitted::Renderer::new(world, &settings).expect("the scene renders");
-            let n = world.objects.len();
-            let mut footprints = vec![whitted::Footprint::EMPTY; n];
-            let mut entries = vec![whitted::RowEntry::EMPTY; n];
-            let mut best = vec![0; settings.width as usize];
-            let mut row = vec![Rgb8::default(); settings.width as usize];
-            let mut pixels = Vec::new();
-            let mut sink = cardray::FnSink(|_y: u32, r: &[Rgb8]| {
-                pixels.extend_from_slice(r);
-                Ok::<(), std::convert::Infallible>(())
-            });
+    file.data::<R>().with_world(Choice::Auto, |world, _| {
+        let settings = settings.with_first_hit(whitted::FirstHit::IdBuffer);
+        let renderer = whitted::Renderer::new(world, &settings).expect("the scene renders");
+        let n = world.objects.len();
+        let mut footprints = vec![whitted::Footprint::EMPTY; n];
+        let mut entries = vec![whitted::RowEntry::EMPTY; n];
+        let mut best = vec![0; settings.width as usize];
+        let mut row = vec![Rgb8::default(); settings.width as usize];
+        let mut pixels = Vec::new();
+        let mut sink = cardray::FnSink(|_y: u32, r: &[Rgb8]| {
+            pixels.extend_from_slice(r);
+            Ok::<(), std::convert::Infallible>(())
+        });
+        renderer
+            .render_id_buffer(
+                &mut row,
+                &mut footprints,
+                &mut entries,
+                &mut best,
+                &mut sink,
+            )
+            .expect("the buffers fit");
+        let mut tests = |how| {
             renderer
-                .render_id_buffer(
-                    &mut row,
-                    &mut footprints,
-                    &mut entries,
-                    &mut best,
-                    &mut sink,
-                )
-                .expect("the buffers fit");
-            let mut tests = |how| {
-                renderer
-                    .camera_ray_tests(how, &mut footprints, &mut entries, &mut best)
-                    .expect("the buffers fit")
-            };
-            let (cast, id) = (
-                tests(whitted::FirstHit::RayCast),
-                tests(whitted::FirstHit::IdBuffer),
-            );
-            (bytes(&pixels), id, cast)
-        })
+                .camera_ray_tests(how, &mut footprints, &mut entries, &mut best)
+                .expect("the buffers fit")
+        };
+        let (cast, id) = (
+            tests(whitted::FirstHit::RayCast),
+            tests(whitted::FirstHit::IdBuffer),
+        );
+        (bytes(&pixels), id, cast)
+    })
 }
 
 /// The ID buffer gives ray casting's bytes on every example scene, in `f64` and `f32`

@@ -116,11 +116,6 @@ pub(crate) fn refuse_lecture_options(args: &RenderArgs) -> Result<(), String> {
         (args.threshold.is_some(), "--threshold"),
         (args.seed.is_some(), "--seed"),
         (args.first_hit.is_some(), "--first-hit"),
-        (
-            args.accel
-                .is_some_and(|a| a != Choice::Kind(cardray::accel::AccelKind::None)),
-            "--accel",
-        ),
     ] {
         if given {
             return Err(format!(
@@ -129,6 +124,19 @@ pub(crate) fn refuse_lecture_options(args: &RenderArgs) -> Result<(), String> {
                 args.scene.display()
             ));
         }
+    }
+    if args
+        .accel
+        .is_some_and(|a| a != Choice::Kind(cardray::accel::AccelKind::None))
+    {
+        return Err(format!(
+            "--accel applies to lecture (model = \"phong\") scenes only; {} is a minray scene, \
+             which is searched linearly: no structure is provably exact for it (the listing's \
+             sky counts a missed sphere as hit about 10000 away, which no box can cull, and the \
+             original arithmetic accepts rays that pass outside a sphere by more than any fixed \
+             margin); use --accel none or leave it out",
+            args.scene.display()
+        ));
     }
     Ok(())
 }

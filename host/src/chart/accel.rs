@@ -240,8 +240,17 @@ fn measure<S: Shape>(
     rays: &[Ray<f32>],
     kind: AccelKind,
 ) -> Result<Measured, BuildError> {
+    measure_with(shapes, rays, |boxes| Built::build(kind, boxes))
+}
+
+/// [`measure`] with the structure `build` makes from the boxes.
+fn measure_with<S: Shape>(
+    shapes: &[S],
+    rays: &[Ray<f32>],
+    build: impl FnOnce(&[Option<Aabb<f32>>]) -> Result<Built<f32>, BuildError>,
+) -> Result<Measured, BuildError> {
     let boxes: Vec<Option<Aabb<f32>>> = shapes.iter().map(Shape::aabb).collect();
-    let built = Built::build(kind, &boxes)?;
+    let built = build(&boxes)?;
     let build_ms = built.build_time.as_secs_f64() * 1e3;
     let memory = built.memory();
     let accel = built.accel();
@@ -383,15 +392,51 @@ pub fn sweep(
             rows.extend(more);
         }
     }
-    // TODO(grid density): once the grid is merged with `Grid::build_with_density`, add a
-    // series here: the grid at densities 0.5, 1, 2, 4, 8 cells per primitive over the same
-    // spheres (ns per ray and bytes per primitive against density), as rows with
-    // `structure = grid` and the density in the note, and a fifth panel in `draw`. Skipped
-    // until then: `Built::build` takes no density.
-    // TODO(BIH lazy vs eager): likewise, once the BIH's lazy builder is merged, time build +
-    // first batch for lazy and eager BIH at each N. Skipped until `Built` offers both.
+    // The grid's cell-size trade-off: cells per primitive from 1/8 to 32 over the same
+    // spheres (rows `grid` with the density in the note; the default is 4).
+    let n = sizes(max_n)
+        .into_iter()
+        .filter(|&n| n <= 10_000)
+        .max()
+        .unwrap_or(10);
+    let mut rng = Rng(seed.wrapping_mul(1_000_003) ^ n as u64);
+    let shapes = spheres(n, &mut rng);
+    let linear = measure(&shapes, &rays, AccelKind::None).map_err(|e| e.to_string())?;
+    for density in GRID_DENSITIES {
+        let m = measure_with(&shapes, &rays, |boxes| Built::grid(boxes, Some(density)))
+            .map_err(|e| format!("grid at density {density}: {e}"))?;
+        if m.answers != linear.answers {
+            return Err(format!(
+                "the grid at {density} cells a primitive differs from none at N = {n} spheres"
+            ));
+        }
+        say(&format!(
+            "grid {n} spheres at {density} cells a primitive: {:.0} ns/ray, build {:.2} ms, \
+             {:.1} bytes/primitive",
+            m.ns_per_ray,
+            m.build_ms,
+            m.memory as f64 / n as f64
+        ));
+        rows.push(AccelRow {
+            structure: AccelKind::Grid,
+            primitive: Primitive::Sphere,
+            n,
+            rays: rays.len(),
+            ns_per_ray: Some(m.ns_per_ray),
+            build_ms: Some(m.build_ms),
+            bytes_per_primitive: Some(m.memory as f64 / n as f64),
+            hits: Some(m.answers.iter().flatten().count()),
+            checked_against_none: true,
+            note: format!("{GRID_DENSITY_NOTE} {density}"),
+        });
+    }
     Ok(rows)
 }
+
+/// Cells per primitive of the grid's trade-off series.
+pub const GRID_DENSITIES: [f64; 9] = [0.125, 0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0];
+/// The note that marks a row of the grid's trade-off series (the density follows it).
+pub const GRID_DENSITY_NOTE: &str = "grid density";
 
 /// The CSV's columns, in order.
 pub const ACCEL_CSV_COLUMNS: [&str; 10] = [
@@ -636,6 +681,7 @@ fn draw_panel(panel: &Area<'_>, measure: Measure, rows: &[AccelRow]) -> Result<(
             let series: Vec<(f64, f64)> = rows
                 .iter()
                 .filter(|r| r.structure == kind && r.primitive == primitive)
+                .filter(|r| !r.note.starts_with(GRID_DENSITY_NOTE))
                 .filter_map(|r| Some((r.n as f64, measure.value(r)?)))
                 .collect();
             if series.is_empty() {
@@ -773,8 +819,13 @@ mod tests {
         let image = image::open(&args.output).unwrap().to_rgb8();
         assert_eq!(image.dimensions(), (PANEL.0 * 2, PANEL.1 * 2 + TITLE));
         let csv = std::fs::read_to_string(args.csv.as_ref().unwrap()).unwrap();
-        let lines: Vec<&str> = csv.lines().collect();
-        assert_eq!(lines[0], ACCEL_CSV_COLUMNS.join(","));
+        let all: Vec<&str> = csv.lines().collect();
+        assert_eq!(all[0], ACCEL_CSV_COLUMNS.join(","));
+        let (density, lines): (Vec<&str>, Vec<&str>) =
+            all.iter().partition(|l| l.contains(GRID_DENSITY_NOTE));
+        // The grid's trade-off: one row a density, at the largest N.
+        assert_eq!(density.len(), GRID_DENSITIES.len());
+        assert!(density.iter().all(|l| l.starts_with("grid,sphere,100,")));
         // 6 structures x 2 primitive kinds x N in {10, 20, 50, 100}.
         assert_eq!(lines.len() - 1, AccelKind::ALL.len() * 2 * 4);
         for kind in AccelKind::ALL {
