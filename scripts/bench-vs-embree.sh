@@ -15,6 +15,7 @@
 #   CARGO_TARGET_DIR=DIR  cargo's target directory (default: <repo>/target)
 #   NO_BUILD=1            use target/release/cardray as it is (no cargo build)
 #   EMBREE_ONLY=1         run the Embree half alone
+#   CHECK_HITS=1          fail unless every structure's hits are within 0.1 % of Embree's (CI)
 #
 # Needs Debian's libembree-dev (Embree 3 headers and libembree3) and a C compiler; it
 # installs nothing. A structure cardray does not build yet (its run fails with "not built
@@ -144,4 +145,22 @@ for n in "${names[@]}"; do
 done
 if [[ -z $CARDRAY_OK ]]; then
     echo "(cardray's half was not run: see the note above)"
+fi
+
+# CHECK_HITS=1 (CI): every cardray structure's hit count within 0.1 % of Embree's, else fail.
+if [[ -n ${CHECK_HITS:-} ]]; then
+    [[ -n $CARDRAY_OK ]] || die "CHECK_HITS=1 needs cardray's half"
+    bad=0
+    for a in $ACCELS; do
+        for s in 0 "$SUBDIV"; do
+            h=${HITS[cardray-$a,$s]:-} e=${HITS[embree3,$s]:-}
+            [[ -n $h && -n $e ]] || { echo "no hit count for cardray-$a subdiv $s"; bad=1; continue; }
+            if ! awk -v a="$h" -v b="$e" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= 0.001 * b) }'; then
+                echo "cardray-$a subdiv $s: $h hits, Embree $e: more than 0.1 % apart"
+                bad=1
+            fi
+        done
+    done
+    ((bad == 0)) || die "hit counts differ from Embree's"
+    echo "hit counts: every structure within 0.1 % of Embree's"
 fi

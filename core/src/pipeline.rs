@@ -77,7 +77,12 @@ pub fn render_rows<P: PixelRenderer + ?Sized, S: ScanlineSink + ?Sized>(
         .ok_or(SceneError::RowBufferTooShort { width, len })?;
     let mut stats = RenderStats::default();
     for y in 0..source.height() {
-        stats.samples += source.render_row(y, row);
+        // Pixel by pixel here (not `render_row`): the loop firmware runs, as measured.
+        for (x, pixel) in (0..width).zip(row.iter_mut()) {
+            let (p, n) = source.pixel_and_samples(x, y);
+            *pixel = p;
+            stats.samples += u64::from(n);
+        }
         stats.pixels += u64::from(width);
         sink.write_scanline(y, row)
             .map_err(|error| RenderError::Sink { row: y, error })?;

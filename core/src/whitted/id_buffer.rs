@@ -63,6 +63,7 @@ use super::object::Object;
 use crate::accel::{RayBox, padded};
 use crate::error::SceneError;
 use crate::geom::Aabb;
+#[cfg(any(feature = "shape-triangle", feature = "shape-polygon"))]
 use crate::shapes::Shape;
 use crate::{Ray, Real, Vec3};
 
@@ -522,6 +523,10 @@ fn footprint<R: Real>(
 }
 
 /// Calls `f` with every world vertex of a triangle or polygon (nothing for other shapes).
+#[cfg_attr(
+    not(any(feature = "shape-triangle", feature = "shape-polygon")),
+    allow(unused_mut, unused_variables)
+)]
 fn each_vertex<R: Real>(object: &Object<'_, R>, mut f: impl FnMut(Vec3<f64>)) {
     let place = |v: Vec3<R>| match &object.transform {
         None => v.to_f64(),

@@ -12,13 +12,55 @@ use crate::pipeline::{MAX_DEPTH, PixelRenderer, RenderStats, render_rows};
 use crate::shapes::SurfaceHit;
 use crate::{Ray, Real, Vec3};
 
-/// How a camera ray's first hit is found: linear search (or the world's structure), or a
-/// row's candidates.
-trait FirstHitFn<'w, R: 'w>: FnMut(&Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {}
+/// How a camera ray's colour is found: traced as every other ray ([`CastRays`], the
+/// render's own path, which firmware compiles), or shaded from a first hit found another
+/// way ([`FirstBy`]: a row's candidates, or a counted search).
+trait CameraRay<'w, R: Real> {
+    fn colour(
+        &mut self,
+        tracer: &Tracer<'w, R>,
+        ray: &Ray<R>,
+        depth: u32,
+        rng: &mut PixelRng,
+    ) -> Vec3<R>;
+}
 
-impl<'w, R: 'w, F> FirstHitFn<'w, R> for F where
-    F: FnMut(&Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)>
+/// Camera rays traced as every other ray.
+struct CastRays;
+
+impl<'w, R: Real> CameraRay<'w, R> for CastRays {
+    #[inline(always)]
+    fn colour(
+        &mut self,
+        tracer: &Tracer<'w, R>,
+        ray: &Ray<R>,
+        depth: u32,
+        rng: &mut PixelRng,
+    ) -> Vec3<R> {
+        tracer.trace(ray, depth, rng)
+    }
+}
+
+/// Camera rays whose first hit the closure finds.
+struct FirstBy<F>(F);
+
+impl<'w, R: Real, F> CameraRay<'w, R> for FirstBy<F>
+where
+    F: FnMut(&Ray<R>) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)>,
 {
+    fn colour(
+        &mut self,
+        tracer: &Tracer<'w, R>,
+        ray: &Ray<R>,
+        depth: u32,
+        rng: &mut PixelRng,
+    ) -> Vec3<R> {
+        if depth == 0 {
+            return Vec3::ZERO;
+        }
+        let found = (self.0)(ray);
+        tracer.shade(ray, found, depth, rng)
+    }
 }
 
 /// A world ready to render: checked, camera prepared.
@@ -73,20 +115,16 @@ impl<'w, R: Real> Renderer<'w, R> {
         y: u32,
         (sx, sy): (R, R),
         rng: &mut PixelRng,
-        first: &mut impl FirstHitFn<'w, R>,
+        first: &mut impl CameraRay<'w, R>,
     ) -> Vec3<R> {
         let (lx, ly) = (rng.next(), rng.next());
         let ray = self.camera.ray(x, y, sx, sy, lx, ly);
-        if self.settings.depth == 0 {
-            return Vec3::ZERO;
-        }
-        let found = first(&ray);
-        self.tracer.shade(&ray, found, self.settings.depth, rng)
+        first.colour(&self.tracer, &ray, self.settings.depth, rng)
     }
 
     /// The colour of pixel `(x, y)` before quantisation, and the camera rays it took.
     pub fn radiance(&self, x: u32, y: u32) -> (Vec3<R>, u32) {
-        self.radiance_by(x, y, &mut |ray: &Ray<R>| self.tracer.nearest(ray))
+        self.radiance_by(x, y, &mut CastRays)
     }
 
     /// Prepares the ID buffer of a frame ([`super::id_buffer`]): `footprints` needs one
@@ -107,9 +145,11 @@ impl<'w, R: Real> Renderer<'w, R> {
     /// [`Self::radiance`] of pixel `x` of `row` (built for this renderer's frame), camera
     /// rays starting from the row's candidates: the same value.
     pub fn radiance_in(&self, row: &IdRow<'_, R>, x: u32) -> (Vec3<R>, u32) {
-        self.radiance_by(x, row.y(), &mut |ray: &Ray<R>| {
-            self.tracer.nearest_in_row(row, x, ray, &mut ())
-        })
+        self.radiance_by(
+            x,
+            row.y(),
+            &mut FirstBy(|ray: &Ray<R>| self.tracer.nearest_in_row(row, x, ray, &mut ())),
+        )
     }
 
     /// Renders row `row.y()` into `out` (at least the width long) from its candidates;
@@ -168,9 +208,13 @@ impl<'w, R: Real> Renderer<'w, R> {
             FirstHit::RayCast => {
                 for y in 0..self.settings.height {
                     for x in 0..self.settings.width {
-                        self.radiance_by(x, y, &mut |ray: &Ray<R>| {
-                            self.tracer.nearest_counted(ray, &mut tests)
-                        });
+                        self.radiance_by(
+                            x,
+                            y,
+                            &mut FirstBy(|ray: &Ray<R>| {
+                                self.tracer.nearest_counted(ray, &mut tests)
+                            }),
+                        );
                     }
                 }
             }
@@ -179,9 +223,13 @@ impl<'w, R: Real> Renderer<'w, R> {
                 for y in 0..self.settings.height {
                     let row = frame.row(y, entries, best)?;
                     for x in 0..self.settings.width {
-                        self.radiance_by(x, y, &mut |ray: &Ray<R>| {
-                            self.tracer.nearest_in_row(&row, x, ray, &mut tests)
-                        });
+                        self.radiance_by(
+                            x,
+                            y,
+                            &mut FirstBy(|ray: &Ray<R>| {
+                                self.tracer.nearest_in_row(&row, x, ray, &mut tests)
+                            }),
+                        );
                     }
                 }
             }
@@ -190,7 +238,7 @@ impl<'w, R: Real> Renderer<'w, R> {
     }
 
     /// The colour of pixel `(x, y)` and its camera rays, first hits found by `first`.
-    fn radiance_by(&self, x: u32, y: u32, first: &mut impl FirstHitFn<'w, R>) -> (Vec3<R>, u32) {
+    fn radiance_by(&self, x: u32, y: u32, first: &mut impl CameraRay<'w, R>) -> (Vec3<R>, u32) {
         let mut rng = PixelRng::new(self.settings.seed, x, y);
         let half = R::from_f64(0.5);
         match self.settings.sampling {
@@ -251,7 +299,7 @@ impl<'w, R: Real> Renderer<'w, R> {
         depth_left: u32,
         rng: &mut PixelRng,
         count: &mut u32,
-        first: &mut impl FirstHitFn<'w, R>,
+        first: &mut impl CameraRay<'w, R>,
     ) -> Vec3<R> {
         let quarter = R::from_f64(0.25);
         let mean = (c[0] + c[1] + c[2] + c[3]) * quarter;

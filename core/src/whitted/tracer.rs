@@ -65,7 +65,7 @@ impl<'w, R: Real> Tracer<'w, R> {
         ray: &Ray<R>,
         tally: &mut impl Tally,
     ) -> Option<(&'w Object<'w, R>, SurfaceHit<R>)> {
-        if let (Structure::None, []) = (self.accel.structure, self.bounding) {
+        if self.searches_linearly() {
             // Linear search as written (what `accel::nearest` does too, in fewer
             // instructions on a microcontroller).
             let mut best: Option<(&'w Object<'w, R>, SurfaceHit<R>)> = None;
@@ -124,7 +124,7 @@ impl<'w, R: Real> Tracer<'w, R> {
     /// Whether anything lies on the ray with `0 < t < t_max` (the cheap shadow test; the
     /// first blocker ends it).
     fn occluded(&self, ray: &Ray<R>, t_max: R) -> bool {
-        if let (Structure::None, []) = (self.accel.structure, self.bounding) {
+        if self.searches_linearly() {
             return self.objects.iter().any(|o| o.hits(ray, R::ZERO, t_max));
         }
         let objects = self.objects;
@@ -134,9 +134,21 @@ impl<'w, R: Real> Tracer<'w, R> {
         })
     }
 
+    /// Whether every ray tests every object in order, with no bounding volume first: the
+    /// plain loop. Always, when no structure and no bounding volumes are compiled in (as
+    /// in firmware), so the rest is not compiled at all.
+    #[inline(always)]
+    fn searches_linearly(&self) -> bool {
+        matches!(self.accel.structure, Structure::None)
+            && (cfg!(not(feature = "bounding-volumes")) || self.bounding.is_empty())
+    }
+
     /// Whether object `i`'s bounding volume (if it has one) lets the ray through.
     #[inline]
     fn may_hit(&self, i: usize, ray: &Ray<R>, t_max: R) -> bool {
+        if cfg!(not(feature = "bounding-volumes")) {
+            return true;
+        }
         match self.bounding.get(i) {
             Some(Some(b)) => b.may_hit(ray, R::ZERO, t_max),
             _ => true,
@@ -152,6 +164,7 @@ impl<'w, R: Real> Tracer<'w, R> {
     }
 
     /// The colour seen along `ray` (`depth >= 1` levels left) given its nearest hit.
+    #[inline]
     pub(crate) fn shade(
         &self,
         ray: &Ray<R>,
