@@ -34,8 +34,10 @@ fn main() -> Res {
     mesh.validate()?;
     let b = mesh.bounds;
     let centre = (b.min + b.max) * 0.5;
+    let size = b.max - b.min;
+    let extent = size.x.max(size.y).max(size.z);
     let camera = Pinhole::new(
-        centre + Vec3::new(0.0, 0.0, 0.55),
+        centre + Vec3::new(0.0, 0.0, 5.0 * extent),
         centre,
         Vec3::new(0.0, 1.0, 0.0),
         25.0,
