@@ -80,7 +80,7 @@ use core::ops::ControlFlow;
 use core::sync::atomic::{AtomicU32, Ordering};
 
 use super::ray_box::{RayBox, padded};
-use super::{BuildError, MAX_STACK, Visit, scene_bounds};
+use super::{BuildError, MAX_STACK, Visit, check_preorder, scene_bounds};
 use crate::geom::Aabb;
 use crate::{Real, Vec3};
 
@@ -330,41 +330,6 @@ const NONE: u32 = u32::MAX;
 
 fn centre_of(b: &Aabb<f64>) -> Vec3<f64> {
     (b.min + b.max) * 0.5
-}
-
-/// Checks that the nodes, each with a right child or none (`right_of`), are one tree laid
-/// out depth first (every left child right after its parent), at most [`MAX_STACK`] deep.
-/// A traversal of such a tree visits each node at most once and never fills its stack.
-fn check_preorder(
-    len: usize,
-    right_of: impl Fn(usize) -> Option<usize>,
-) -> Result<(), &'static str> {
-    if len == 0 {
-        return Ok(());
-    }
-    let mut stack = [(0usize, 1usize); MAX_STACK + 1];
-    let mut sp = 1;
-    let mut expected = 0;
-    while sp > 0 {
-        sp -= 1;
-        let (k, depth) = stack[sp];
-        if k != expected || k >= len {
-            return Err("the BIH nodes are not one tree in depth-first order");
-        }
-        expected += 1;
-        if let Some(right) = right_of(k) {
-            if depth >= MAX_STACK || sp + 2 > stack.len() {
-                return Err("the BIH is deeper than the traversal stack (MAX_STACK)");
-            }
-            stack[sp] = (right, depth + 1);
-            stack[sp + 1] = (k + 1, depth + 1);
-            sp += 2;
-        }
-    }
-    if expected != len {
-        return Err("some BIH nodes are in no tree");
-    }
-    Ok(())
 }
 
 /// The candidate cell's extent on `axis`: level `cell >> 24`, index `cell & 0xff_ffff`.

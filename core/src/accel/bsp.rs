@@ -69,7 +69,7 @@
 use core::ops::ControlFlow;
 
 use super::ray_box::{RayBox, padded};
-use super::{BuildError, MAX_STACK, Visit, scene_bounds};
+use super::{BuildError, MAX_STACK, Visit, check_preorder, scene_bounds};
 use crate::geom::Aabb;
 use crate::{Real, Vec3};
 
@@ -552,40 +552,4 @@ fn side<R: Real>(a: R, b: R, ea: R, eb: R, (t0, t1): (R, R)) -> Option<(R, R)> {
         }
     }
     (s <= e).then_some((s, e))
-}
-
-/// Checks that the nodes, each with a back child or none (`back_of`), are one tree laid
-/// out depth first (every front child right after its parent), at most [`MAX_STACK`]
-/// deep. A traversal of such a tree visits each node at most once and never fills its
-/// stack.
-fn check_preorder(
-    len: usize,
-    back_of: impl Fn(usize) -> Option<usize>,
-) -> Result<(), &'static str> {
-    if len == 0 {
-        return Ok(());
-    }
-    let mut stack = [(0usize, 1usize); MAX_STACK + 1];
-    let mut sp = 1;
-    let mut expected = 0;
-    while sp > 0 {
-        sp -= 1;
-        let (k, depth) = stack[sp];
-        if k != expected || k >= len {
-            return Err("the BSP nodes are not one tree in depth-first order");
-        }
-        expected += 1;
-        if let Some(back) = back_of(k) {
-            if depth >= MAX_STACK || sp + 2 > stack.len() {
-                return Err("the BSP is deeper than the traversal stack (MAX_STACK)");
-            }
-            stack[sp] = (back, depth + 1);
-            stack[sp + 1] = (k + 1, depth + 1);
-            sp += 2;
-        }
-    }
-    if expected != len {
-        return Err("some BSP nodes are in no tree");
-    }
-    Ok(())
 }

@@ -228,7 +228,7 @@ impl<'a, R: Real> Bvh<'a, R> {
         // Children after parents bound the depth only by the node count; the traversal
         // stack holds MAX_STACK far children, and a deeper tree would skip some.
         if depth(self.nodes) > MAX_STACK {
-            return Err("the BVH is deeper than the traversal stack (MAX_STACK)");
+            return Err("the BVH is not a tree, or is deeper than the traversal stack (MAX_STACK)");
         }
         Ok(())
     }
@@ -241,14 +241,21 @@ impl<'a, R: Real> Bvh<'a, R> {
 
 /// The depth of the tree rooted at `nodes[0]` (0 for none), without recursion.
 /// The depth of the tree rooted at `nodes[0]` (0 for none; `MAX_STACK + 1` for anything
-/// deeper than the traversal allows), without recursion.
+/// deeper than the traversal allows, or not a tree), without recursion.
 fn depth<R>(nodes: &[BvhNode<R>]) -> usize {
     // Children follow parents, so one forward pass carries each node's depth down.
     let mut deepest = 0;
     let mut stack = [(0usize, 1usize); MAX_STACK + 1];
     let mut sp = usize::from(!nodes.is_empty());
+    // A tree has each node once; a corrupt array whose parents share children would make
+    // this walk exponential, so more visits than nodes end it (as too deep: refused).
+    let mut visits = 0;
     while sp > 0 {
         sp -= 1;
+        visits += 1;
+        if visits > nodes.len() {
+            return MAX_STACK + 1;
+        }
         let (k, d) = stack[sp];
         deepest = deepest.max(d);
         let Some(n) = nodes.get(k) else { continue };

@@ -311,6 +311,43 @@ pub fn scene_bounds<R: Real>(boxes: &[Option<Aabb<R>>]) -> Option<Aabb<R>> {
         })
 }
 
+/// Checks that `len` nodes, each with a second child or none (`second_of`; the first child
+/// is the next node), are one tree laid out depth first, at most [`MAX_STACK`] deep: a
+/// traversal of such a tree visits each node at most once and never fills its stack. The
+/// BSP tree and the BIH are laid out this way.
+#[cfg(any(feature = "accel-bsp", feature = "accel-bih"))]
+pub(crate) fn check_preorder(
+    len: usize,
+    second_of: impl Fn(usize) -> Option<usize>,
+) -> Result<(), &'static str> {
+    if len == 0 {
+        return Ok(());
+    }
+    let mut stack = [(0usize, 1usize); MAX_STACK + 1];
+    let mut sp = 1;
+    let mut expected = 0;
+    while sp > 0 {
+        sp -= 1;
+        let (k, depth) = stack[sp];
+        if k != expected || k >= len {
+            return Err("the nodes are not one tree in depth-first order");
+        }
+        expected += 1;
+        if let Some(second) = second_of(k) {
+            if depth >= MAX_STACK || sp + 2 > stack.len() {
+                return Err("the tree is deeper than the traversal stack (MAX_STACK)");
+            }
+            stack[sp] = (second, depth + 1);
+            stack[sp + 1] = (k + 1, depth + 1);
+            sp += 2;
+        }
+    }
+    if expected != len {
+        return Err("some nodes are in no tree");
+    }
+    Ok(())
+}
+
 /// Why a structure could not be built.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BuildError {
