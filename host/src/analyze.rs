@@ -810,8 +810,9 @@ acceleration:
         });
     let why = match file.accel {
         Choice::Auto if o.kind == AccelKind::None => format!(
-            "auto: {bounded} bounded objects, fewer than {AUTO_MIN_PRIMITIVES}: a structure \
-             would cost more than it saves"
+            "auto: {bounded} bounded {}, fewer than {AUTO_MIN_PRIMITIVES}: a structure would \
+             cost more than it saves",
+            if bounded == 1 { "object" } else { "objects" }
         ),
         Choice::Auto => format!("auto: {bounded} bounded objects, at least {AUTO_MIN_PRIMITIVES}"),
         Choice::Kind(_) => "the scene's [render] accel".to_owned(),
