@@ -718,10 +718,7 @@ impl<R: Real> Walk<'_, '_, R> {
 
 #[cfg(test)]
 mod tests {
-    extern crate std;
     use super::*;
-    use std::vec;
-    use std::vec::Vec;
 
     fn unit(c: f64, s: f64) -> Option<Aabb<f64>> {
         Some(Aabb::new(
@@ -730,27 +727,51 @@ mod tests {
         ))
     }
 
-    fn built(boxes: &[Option<Aabb<f64>>]) -> (GridPlan, Grid<'static, f64>) {
+    /// The fronts of `cells` and `indices` cut to `plan`'s exact lengths; a plan larger
+    /// than the buffers fails the test instead of building something smaller.
+    fn fit<'a>(
+        plan: &GridPlan,
+        cells: &'a mut [u32],
+        indices: &'a mut [u32],
+    ) -> (&'a mut [u32], &'a mut [u32]) {
+        assert!(
+            plan.cells_len <= cells.len() && plan.indices_len <= indices.len(),
+            "{plan:?} needs more than {} cells and {} indices",
+            cells.len(),
+            indices.len()
+        );
+        (
+            &mut cells[..plan.cells_len],
+            &mut indices[..plan.indices_len],
+        )
+    }
+
+    fn built<'a>(
+        boxes: &[Option<Aabb<f64>>],
+        cells: &'a mut [u32],
+        indices: &'a mut [u32],
+    ) -> (GridPlan, Grid<'a, f64>) {
         let plan = Grid::plan(boxes).unwrap();
-        let cells = vec![0u32; plan.cells_len].leak();
-        let indices = vec![0u32; plan.indices_len].leak();
+        let (cells, indices) = fit(&plan, cells, indices);
         (plan, Grid::build(boxes, &plan, cells, indices).unwrap())
     }
 
     #[test]
     fn plan_sizes_are_exact() {
-        let boxes: Vec<_> = (0..50).map(|k| unit(k as f64 * 0.3, 0.5)).collect();
-        let (plan, grid) = built(&boxes);
+        let boxes: [_; 50] = core::array::from_fn(|k| unit(k as f64 * 0.3, 0.5));
+        let (mut cells, mut indices) = ([0u32; 256], [0u32; 128]);
+        let (plan, grid) = built(&boxes, &mut cells, &mut indices);
         assert_eq!(grid.cells.len(), plan.cells_len);
         assert_eq!(grid.indices.len(), plan.indices_len);
         assert_eq!(*grid.cells.last().unwrap() as usize, plan.indices_len);
         assert!(plan.indices_len >= 50);
         grid.validate(50).unwrap();
         // One buffer short is refused with the size needed.
-        let cells = vec![0u32; plan.cells_len].leak();
-        let indices = vec![0u32; plan.indices_len - 1].leak();
+        let (mut cells, mut indices) = ([0u32; 256], [0u32; 128]);
+        let (cells, indices) = fit(&plan, &mut cells, &mut indices);
+        let short = indices.len() - 1;
         assert_eq!(
-            Grid::build(&boxes, &plan, cells, indices),
+            Grid::build(&boxes, &plan, cells, &mut indices[..short]),
             Err(BuildError::BufferTooSmall {
                 what: "index",
                 needed: plan.indices_len
@@ -776,7 +797,8 @@ mod tests {
     #[test]
     fn nothing_bounded_is_an_empty_grid() {
         let boxes: [Option<Aabb<f64>>; 2] = [None, None];
-        let (plan, grid) = built(&boxes);
+        let (mut cells, mut indices) = ([0u32; 1], [0u32; 0]);
+        let (plan, grid) = built(&boxes, &mut cells, &mut indices);
         assert_eq!((plan.cells_len, plan.indices_len), (1, 0));
         grid.validate(2).unwrap();
         assert_eq!(grid.memory(), 4);
@@ -784,8 +806,9 @@ mod tests {
 
     #[test]
     fn validate_refuses_corrupt_grids() {
-        let boxes: Vec<_> = (0..20).map(|k| unit(k as f64, 1.5)).collect();
-        let (_, grid) = built(&boxes);
+        let boxes: [_; 20] = core::array::from_fn(|k| unit(k as f64, 1.5));
+        let (mut cells, mut indices) = ([0u32; 128], [0u32; 128]);
+        let (_, grid) = built(&boxes, &mut cells, &mut indices);
         grid.validate(20).unwrap();
         assert!(grid.validate(19).is_err(), "an index out of range");
         let mut g = grid;
@@ -797,11 +820,13 @@ mod tests {
         let mut g = grid;
         g.indices = &grid.indices[..grid.indices.len() - 1];
         assert!(g.validate(20).is_err(), "a run past the indices");
-        let mut cells = grid.cells.to_vec();
+        let mut copy = [0u32; 128];
+        let cells = &mut copy[..grid.cells.len()];
+        cells.copy_from_slice(grid.cells);
         let last = cells.len() - 2;
         cells.swap(1, last);
         let mut g = grid;
-        g.cells = cells.leak();
+        g.cells = cells;
         assert!(g.validate(20).is_err(), "runs out of order");
         let mut g = grid;
         g.resolution = [MAX_RESOLUTION + 1, 1, 1];
@@ -813,14 +838,12 @@ mod tests {
 
     #[test]
     fn density_trades_cells_for_references() {
-        let boxes: Vec<_> = (0..200)
-            .map(|k| unit((k * 37 % 101) as f64 * 0.1, 0.3))
-            .collect();
+        let boxes: [_; 200] = core::array::from_fn(|k| unit((k * 37 % 101) as f64 * 0.1, 0.3));
         let mut last = (0, 0);
         for density in [0.25, 1.0, 4.0, 16.0, 64.0] {
             let plan = Grid::plan_with_density(&boxes, density).unwrap();
-            let cells = vec![0u32; plan.cells_len].leak();
-            let indices = vec![0u32; plan.indices_len].leak();
+            let (mut cells, mut indices) = ([0u32; 12_288], [0u32; 1152]);
+            let (cells, indices) = fit(&plan, &mut cells, &mut indices);
             let grid = Grid::build_with_density(&boxes, density, cells, indices).unwrap();
             grid.validate(boxes.len()).unwrap();
             assert_eq!(grid.resolution, plan.resolution);
@@ -834,23 +857,30 @@ mod tests {
 
     #[test]
     fn builds_are_deterministic() {
-        let boxes: Vec<_> = (0..30).map(|k| unit((k * 7 % 11) as f64, 0.7)).collect();
-        assert_eq!(built(&boxes).1, built(&boxes).1);
+        let boxes: [_; 30] = core::array::from_fn(|k| unit((k * 7 % 11) as f64, 0.7));
+        let (mut cells, mut indices) = ([0u32; 128], [0u32; 128]);
+        let (mut cells2, mut indices2) = ([0u32; 128], [0u32; 128]);
+        assert_eq!(
+            built(&boxes, &mut cells, &mut indices).1,
+            built(&boxes, &mut cells2, &mut indices2).1
+        );
     }
 
-    /// The primitives a traversal offers, culling to `cull(i)` after each.
+    /// The primitives a traversal offers (each once, in order), culling to `cull(i)` after
+    /// each. The hand-built grids below hold at most four.
     fn offered<R: Real>(
         grid: &Grid<'_, R>,
         ray: &crate::Ray<R>,
         mut cull: impl FnMut(u32) -> R,
-    ) -> Vec<u32> {
-        let mut seen = Vec::new();
+    ) -> heapless::Vec<u32, 4> {
+        let mut seen = heapless::Vec::new();
         let _ = grid.traverse(&RayBox::new(ray), R::from_f64(1e9), |i| {
-            seen.push(i);
+            if !seen.contains(&i) {
+                seen.push(i).expect("more primitives than the grid holds");
+            }
             ControlFlow::Continue(cull(i))
         });
-        seen.sort();
-        seen.dedup();
+        seen.sort_unstable();
         seen
     }
 
@@ -860,14 +890,14 @@ mod tests {
 
     /// Cells `[0, 1]` and `[1, 2]` along x (and y for `ny == 2`), cell `k` listing `k`.
     fn hand_built<R: Real>(ny: u32) -> Grid<'static, R> {
-        let count = 2 * ny;
-        let cells: Vec<u32> = (0..=count).collect();
-        let indices: Vec<u32> = (0..count).collect();
+        static CELLS: [u32; 5] = [0, 1, 2, 3, 4];
+        static INDICES: [u32; 4] = [0, 1, 2, 3];
+        let count = 2 * ny as usize;
         Grid::new(
             Aabb::new(v(0.0, 0.0, 0.0), v(2.0, ny as f64, 1.0)),
             [2, ny, 1],
-            cells.leak(),
-            indices.leak(),
+            &CELLS[..=count],
+            &INDICES[..count],
         )
     }
 

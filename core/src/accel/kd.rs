@@ -557,66 +557,88 @@ fn choose_split<R: Real>(
 
 #[cfg(test)]
 mod tests {
-    extern crate std;
     use super::*;
-    use std::vec;
-    use std::vec::Vec;
 
     fn cube(c: Vec3<f64>, s: f64) -> Option<Aabb<f64>> {
         Some(Aabb::new(c, c + Vec3::new(s, s, s)))
     }
 
-    fn boxes(n: usize) -> Vec<Option<Aabb<f64>>> {
-        (0..n)
-            .map(|k| {
-                let f = k as f64;
-                cube(
-                    Vec3::new((f * 7.3) % 10.0, (f * 3.1) % 10.0, (f * 1.7) % 10.0),
-                    0.4,
-                )
-            })
-            .collect()
+    fn boxes<const N: usize>() -> [Option<Aabb<f64>>; N] {
+        core::array::from_fn(|k| {
+            let f = k as f64;
+            cube(
+                Vec3::new((f * 7.3) % 10.0, (f * 3.1) % 10.0, (f * 1.7) % 10.0),
+                0.4,
+            )
+        })
     }
 
-    fn built(boxes: &[Option<Aabb<f64>>]) -> (KdCapacity, KdTree<'static, f64>) {
+    /// Scratch entries for the largest test scene (2000 boxes).
+    const SCRATCH: usize = scratch_len(2000);
+
+    /// The fronts of `nodes` and `indices` cut to `cap`'s exact sizes; a plan larger than
+    /// the buffers fails the test instead of building something smaller.
+    fn fit<'a>(
+        cap: &KdCapacity,
+        nodes: &'a mut [KdNode<f64>],
+        indices: &'a mut [u32],
+    ) -> (&'a mut [KdNode<f64>], &'a mut [u32]) {
+        assert!(
+            cap.nodes <= nodes.len() && cap.indices <= indices.len() && cap.scratch <= SCRATCH,
+            "{cap:?} needs more than {} nodes, {} indices and {SCRATCH} scratch",
+            nodes.len(),
+            indices.len()
+        );
+        (&mut nodes[..cap.nodes], &mut indices[..cap.indices])
+    }
+
+    fn built<'a>(
+        boxes: &[Option<Aabb<f64>>],
+        nodes: &'a mut [KdNode<f64>],
+        indices: &'a mut [u32],
+    ) -> (KdCapacity, KdTree<'a, f64>) {
         let n = boxes.iter().flatten().count();
-        let mut scratch = vec![0u32; KdTree::<f64>::scratch_len(n)];
-        let cap = KdTree::plan(boxes, &mut scratch).unwrap();
-        let nodes = vec![KdNode::leaf(0, 0); cap.nodes].leak();
-        let indices = vec![0u32; cap.indices].leak();
-        let tree = KdTree::build(boxes, nodes, indices, &mut scratch).unwrap();
+        let mut scratch = [0u32; SCRATCH];
+        let scratch = &mut scratch[..KdTree::<f64>::scratch_len(n)];
+        let cap = KdTree::plan(boxes, scratch).unwrap();
+        let (nodes, indices) = fit(&cap, nodes, indices);
+        let tree = KdTree::build(boxes, nodes, indices, scratch).unwrap();
         (cap, tree)
     }
 
     #[test]
     fn plan_sizes_are_exact() {
-        let b = boxes(300);
-        let (cap, tree) = built(&b);
+        let b = boxes::<300>();
+        let (mut nodes, mut indices) = ([KdNode::leaf(0, 0); 2304], [0u32; 384]);
+        let (cap, tree) = built(&b, &mut nodes, &mut indices);
         assert_eq!(tree.nodes.len(), cap.nodes);
         assert_eq!(tree.indices.len(), cap.indices);
         assert!(cap.nodes > 1 && cap.indices >= 300, "{cap:?}");
         tree.validate(300).unwrap();
         // Short buffers are refused with the sizes the build needs.
-        let mut scratch = vec![0u32; cap.scratch];
-        let nodes = vec![KdNode::leaf(0, 0); cap.nodes].leak();
-        let indices = vec![0u32; cap.indices - 1].leak();
+        let mut scratch = [0u32; SCRATCH];
+        let scratch = &mut scratch[..cap.scratch];
+        let (mut nodes, mut indices) = ([KdNode::leaf(0, 0); 2304], [0u32; 384]);
+        let (nodes, indices) = fit(&cap, &mut nodes, &mut indices);
+        let short = indices.len() - 1;
         assert_eq!(
-            KdTree::build(&b, nodes, indices, &mut scratch),
+            KdTree::build(&b, nodes, &mut indices[..short], scratch),
             Err(BuildError::BufferTooSmall {
                 what: "index",
                 needed: cap.indices
             })
         );
-        let nodes = vec![KdNode::leaf(0, 0); cap.nodes - 1].leak();
-        let indices = vec![0u32; cap.indices].leak();
+        let (mut nodes, mut indices) = ([KdNode::leaf(0, 0); 2304], [0u32; 384]);
+        let (nodes, indices) = fit(&cap, &mut nodes, &mut indices);
+        let short = nodes.len() - 1;
         assert_eq!(
-            KdTree::build(&b, nodes, indices, &mut scratch),
+            KdTree::build(&b, &mut nodes[..short], indices, scratch),
             Err(BuildError::BufferTooSmall {
                 what: "node",
                 needed: cap.nodes
             })
         );
-        let mut short = vec![0u32; 10];
+        let mut short = [0u32; 10];
         assert!(matches!(
             KdTree::plan(&b, &mut short),
             Err(BuildError::BufferTooSmall {
@@ -641,16 +663,19 @@ mod tests {
     #[test]
     fn small_and_empty_trees() {
         let none: [Option<Aabb<f64>>; 3] = [None, None, None];
-        let (cap, tree) = built(&none);
+        let (mut nodes, mut indices): ([KdNode<f64>; 0], [u32; 0]) = ([], []);
+        let (cap, tree) = built(&none, &mut nodes, &mut indices);
         assert_eq!((cap.nodes, cap.indices), (0, 0));
         tree.validate(3).unwrap();
         let one = [None, cube(Vec3::ZERO, 1.0)];
-        let (cap, tree) = built(&one);
+        let (mut nodes, mut indices) = ([KdNode::leaf(0, 0); 1], [0u32; 1]);
+        let (cap, tree) = built(&one, &mut nodes, &mut indices);
         assert_eq!((cap.nodes, cap.indices), (1, 1));
         assert_eq!(tree.indices, &[1]);
         // Every box in one point: nothing to split.
-        let same: Vec<_> = (0..40).map(|_| cube(Vec3::ZERO, 0.0)).collect();
-        let (_, tree) = built(&same);
+        let same = [cube(Vec3::ZERO, 0.0); 40];
+        let (mut nodes, mut indices) = ([KdNode::leaf(0, 0); 64], [0u32; 64]);
+        let (_, tree) = built(&same, &mut nodes, &mut indices);
         tree.validate(40).unwrap();
         assert!(
             tree.nodes.len() <= 2 * max_depth(40) + 1,
@@ -661,24 +686,33 @@ mod tests {
 
     #[test]
     fn depth_stays_within_bounds() {
-        let b = boxes(2000);
-        let (_, tree) = built(&b);
+        let b = boxes::<2000>();
+        let (mut nodes, mut indices) = ([KdNode::leaf(0, 0); 2304], [0u32; 2304]);
+        let (_, tree) = built(&b, &mut nodes, &mut indices);
         assert!(depth(tree.nodes) <= max_depth(2000) + 1);
-        assert_eq!(built(&b).1, tree, "deterministic");
+        let (mut nodes2, mut indices2) = ([KdNode::leaf(0, 0); 2304], [0u32; 2304]);
+        assert_eq!(
+            built(&b, &mut nodes2, &mut indices2).1,
+            tree,
+            "deterministic"
+        );
     }
 
     #[test]
     fn validate_refuses_corrupt_trees() {
-        let b = boxes(100);
-        let (_, tree) = built(&b);
+        let b = boxes::<100>();
+        let (mut nodes, mut indices) = ([KdNode::leaf(0, 0); 384], [0u32; 128]);
+        let (_, tree) = built(&b, &mut nodes, &mut indices);
         tree.validate(100).unwrap();
         assert!(tree.validate(99).is_err());
         let interior = tree.nodes.iter().position(|n| !n.is_leaf()).unwrap();
         let leaf = tree.nodes.iter().position(|n| n.is_leaf()).unwrap();
-        let corrupt = |f: &dyn Fn(&mut Vec<KdNode<f64>>)| {
-            let mut nodes = tree.nodes.to_vec();
-            f(&mut nodes);
-            KdTree::new(tree.bounds, nodes.leak(), tree.indices).validate(100)
+        let corrupt = |f: &dyn Fn(&mut [KdNode<f64>])| {
+            let mut copy = [KdNode::leaf(0, 0); 384];
+            let nodes = &mut copy[..tree.nodes.len()];
+            nodes.copy_from_slice(tree.nodes);
+            f(nodes);
+            KdTree::new(tree.bounds, nodes, tree.indices).validate(100)
         };
         assert!(
             corrupt(&|n| n[interior].first = interior as u32).is_err(),
@@ -693,13 +727,17 @@ mod tests {
             "a long leaf"
         );
         assert!(corrupt(&|n| n[interior].axis = 7).is_err(), "a bad axis");
-        // A chain deeper than the stack.
-        let mut chain: Vec<KdNode<f64>> = (0..MAX_STACK as u32 + 2)
-            .flat_map(|k| [KdNode::interior(0, 0.0, 2 * k + 1), KdNode::leaf(0, 0)])
-            .collect();
-        chain.push(KdNode::leaf(0, 0));
-        chain.push(KdNode::leaf(0, 0));
-        let deep = KdTree::new(tree.bounds, chain.leak(), &[]);
+        // A chain deeper than the stack: interior nodes `k` (each with a leaf after it)
+        // for k in 0..MAX_STACK + 2, then two leaves.
+        let chain: [KdNode<f64>; 2 * (MAX_STACK + 2) + 2] = core::array::from_fn(|i| {
+            let k = i / 2;
+            if i % 2 == 0 && k < MAX_STACK + 2 {
+                KdNode::interior(0, 0.0, 2 * k as u32 + 1)
+            } else {
+                KdNode::leaf(0, 0)
+            }
+        });
+        let deep = KdTree::new(tree.bounds, &chain, &[]);
         assert!(deep.validate(1).is_err());
     }
 
@@ -707,38 +745,41 @@ mod tests {
         Vec3::new(R::from_f64(x), R::from_f64(y), R::from_f64(z))
     }
 
-    /// The box `[0, 2]^3` split at x = 1: primitive 0 below, 1 above.
-    fn hand_built<R: Real>() -> KdTree<'static, R> {
-        let nodes = vec![
+    /// The box `[0, 2]^3` split at x = 1: primitive 0 below, 1 above, in `nodes`.
+    fn hand_built<R: Real>(nodes: &mut [KdNode<R>; 3]) -> KdTree<'_, R> {
+        *nodes = [
             KdNode::interior(0, R::ONE, 1),
             KdNode::leaf(0, 1),
             KdNode::leaf(1, 1),
         ];
         KdTree::new(
             Aabb::new(v(0.0, 0.0, 0.0), v(2.0, 2.0, 2.0)),
-            nodes.leak(),
-            vec![0, 1].leak(),
+            nodes,
+            &[0, 1],
         )
     }
 
+    /// The primitives a traversal offers, repeats kept, in order. The hand-built tree holds
+    /// two, one per leaf: a traversal offering more than four fails.
     fn offered<R: Real>(
         tree: &KdTree<'_, R>,
         ray: &crate::Ray<R>,
         mut cull: impl FnMut(u32) -> R,
-    ) -> Vec<u32> {
-        let mut seen = Vec::new();
+    ) -> heapless::Vec<u32, 4> {
+        let mut seen = heapless::Vec::new();
         let _ = tree.traverse(&RayBox::new(ray), R::from_f64(1e9), |i| {
-            seen.push(i);
+            seen.push(i).expect("more offers than the test expects");
             ControlFlow::Continue(cull(i))
         });
-        seen.sort();
+        seen.sort_unstable();
         seen
     }
 
     #[test]
     fn rays_in_split_planes_visit_both_sides() {
         fn check<R: Real>() {
-            let tree = hand_built::<R>();
+            let mut nodes = [KdNode::leaf(0, 0); 3];
+            let tree = hand_built::<R>(&mut nodes);
             let never = |_| R::from_f64(1e9);
             for (o, d) in [
                 (v(1.0, -1.0, 0.5), v(0.0, 1.0, 0.0)),
@@ -766,7 +807,8 @@ mod tests {
     fn a_cull_at_the_true_crossing_still_reaches_the_far_side() {
         // The computed crossing of x = 1 may round up past the exact one; culling to the
         // exact one (rounded down) must not skip the far child.
-        let tree = hand_built::<f32>();
+        let mut nodes = [KdNode::leaf(0, 0); 3];
+        let tree = hand_built::<f32>(&mut nodes);
         let mut rng = 0x2545_f491_4f6c_dd1d_u64;
         let mut next = || {
             rng ^= rng << 13;
