@@ -39,6 +39,13 @@ pub enum FillRule {
 /// this orientation the lecture's half-plane test reads exactly as written (`N x e`
 /// points into the polygon); with the lecture's own `N` it would point out.
 ///
+/// Newell's sum is the polygon's signed area, and the lobes of a self-intersecting outline
+/// count with opposite signs: a symmetric bow-tie's cancel exactly and leave `N = 0`
+/// although it encloses an area of 2 (under either rule). When the sum is exactly zero the
+/// plane is found from the vertices instead ([`Polygon::normal`]): the cross product of the
+/// two least parallel vectors from `v_1` to the other vertices. Every polygon whose sum is
+/// not zero keeps Newell's normal, bit for bit.
+///
 /// # Inside
 ///
 /// The hit point is tested in 2D, as the lecture suggests, by dropping the coordinate of
@@ -202,6 +209,49 @@ impl<R: Real> Polygon<'_, R> {
         n
     }
 
+    /// The polygon's normal, not normalised: [`Self::newell_normal`], unless its sum cancels
+    /// to exactly zero (a self-intersecting outline whose lobes have equal and opposite
+    /// areas, such as a symmetric bow-tie); then [`Self::spanning_normal`]. Zero only for
+    /// vertices on one line (or fewer than three). Every ray test uses this normal.
+    pub fn normal(&self) -> Vec3<R> {
+        let n = self.newell_normal();
+        if n == Vec3::ZERO {
+            self.spanning_normal()
+        } else {
+            n
+        }
+    }
+
+    /// A normal of the plane through the vertices that needs no area: `a x b`, where `a` is
+    /// the longest vector from `v_1` to another vertex and `b` the one of those vectors
+    /// least parallel to `a` (the largest `|a x b|`; the first on ties). Zero when every
+    /// vertex lies on one line. Its length is not an area, and its direction is fixed by
+    /// the vertex order only as far as `a` and `b` are.
+    pub fn spanning_normal(&self) -> Vec3<R> {
+        let Some(&origin) = self.vertices.first() else {
+            return Vec3::ZERO;
+        };
+        let mut a = Vec3::ZERO;
+        let mut longest = R::ZERO;
+        for &v in self.vertices {
+            let d = v - origin;
+            let length = d.dot(d);
+            if length > longest {
+                (a, longest) = (d, length);
+            }
+        }
+        let mut n = Vec3::ZERO;
+        let mut largest = R::ZERO;
+        for &v in self.vertices {
+            let c = a.cross(v - origin);
+            let size = c.dot(c);
+            if size > largest {
+                (n, largest) = (c, size);
+            }
+        }
+        n
+    }
+
     /// The lecture's normal `(v_n - v_1) x (v_2 - v_1)`, not normalised (zero for fewer than
     /// three vertices). For a convex polygon it is anti-parallel to
     /// [`Self::newell_normal`]; kept for teaching and tests.
@@ -218,25 +268,25 @@ impl<R: Real> Polygon<'_, R> {
         }
     }
 
-    /// The nearest hit with `t_min < t < t_max`, if any; the normal is the unit Newell
-    /// normal (both `normal` and `geometric_normal`). A ray parallel to the plane misses.
+    /// The nearest hit with `t_min < t < t_max`, if any; the normal is the unit
+    /// [`Self::normal`] (both `normal` and `geometric_normal`). A ray parallel to the plane
+    /// misses.
     pub fn intersect(&self, ray: &Ray<R>, t_min: R, t_max: R) -> Option<SurfaceHit<R>> {
-        let n = self.newell_normal();
+        let n = self.normal();
         let t = self.pierce(n, ray, t_min, t_max)?;
         Some(SurfaceHit::new(t, n.try_unit()?))
     }
 
     /// Whether the ray hits the polygon with `t_min < t < t_max` (no normal is computed).
     pub fn hits(&self, ray: &Ray<R>, t_min: R, t_max: R) -> bool {
-        self.pierce(self.newell_normal(), ray, t_min, t_max)
-            .is_some()
+        self.pierce(self.normal(), ray, t_min, t_max).is_some()
     }
 
     /// Whether `p`, a point assumed to lie in the polygon's plane, is inside by the
     /// polygon's [`FillRule`]. A point off the plane is judged by its projection along the
     /// dropped axis (see [`Polygon`], also for points on the boundary).
     pub fn contains(&self, p: Vec3<R>) -> bool {
-        self.contains_in(Projection::along(self.newell_normal()), p)
+        self.contains_in(Projection::along(self.normal()), p)
     }
 
     /// The winding number of the polygon around `p` (assumed in the plane): how many times
@@ -244,7 +294,7 @@ impl<R: Real> Polygon<'_, R> {
     /// points to. 1 inside a simple polygon, 0 outside, 2 in a pentagram's centre. Points
     /// on the boundary follow the rule described on [`Polygon`].
     pub fn winding_number(&self, p: Vec3<R>) -> i32 {
-        self.winding_in(Projection::along(self.newell_normal()), p)
+        self.winding_in(Projection::along(self.normal()), p)
     }
     /// The box of the vertices.
     pub fn bounds(&self) -> Option<Aabb<R>> {
@@ -253,11 +303,12 @@ impl<R: Real> Polygon<'_, R> {
 
     /// Checks the numbers; the reason names the problem.
     ///
-    /// At least three finite vertices, no two consecutive ones equal, a non-zero Newell
-    /// normal (the polygon encloses an area), every vertex within
-    /// [`Self::PLANARITY_TOLERANCE`] of the plane (relative to the polygon's size), and for
-    /// [`FillRule::Convex`]: convex, i.e. every vertex on the inner side of every edge
-    /// (within the same tolerance) and the boundary going round once.
+    /// At least three finite vertices, no two consecutive ones equal, not all on one line,
+    /// every vertex within [`Self::PLANARITY_TOLERANCE`] of the plane of [`Self::normal`]
+    /// (relative to the polygon's size), an area inside by the fill rule (when Newell's sum
+    /// cancels, some point beside an edge must be inside), and for [`FillRule::Convex`]:
+    /// convex, i.e. every vertex on the inner side of every edge (within the same
+    /// tolerance) and the boundary going round once.
     pub fn validate(&self) -> Result<(), &'static str> {
         let Some(&first) = self.vertices.first() else {
             return Err("polygon needs at least 3 vertices");
@@ -271,9 +322,11 @@ impl<R: Real> Polygon<'_, R> {
         if self.edges().any(|(a, b)| a == b) {
             return Err("polygon has two equal consecutive vertices (a zero-length edge)");
         }
-        let n = self.newell_normal();
+        let n = self.normal();
         if n == Vec3::ZERO {
-            return Err("polygon is degenerate: it encloses no area (zero Newell normal)");
+            return Err(
+                "polygon is degenerate: its vertices lie on one line (it encloses no area)",
+            );
         }
         let Some(unit) = n.try_unit() else {
             return Err("polygon normal overflows or underflows");
@@ -289,13 +342,26 @@ impl<R: Real> Polygon<'_, R> {
         if !tolerance.is_finite() {
             return Err("polygon is too large: its size overflows");
         }
-        for &v in self.vertices {
-            let off = unit.dot(v - first);
-            if !(off <= tolerance && -off <= tolerance) {
-                return Err(
-                    "polygon is not planar: a vertex is off its plane by more than 1e-4 of its size",
-                );
-            }
+        if !self.within(unit, tolerance) {
+            // A tilted outline whose lobes cancel leaves rounding noise in Newell's sum,
+            // pointing anywhere: say so rather than call the polygon bent.
+            let cancelled = self.newell_is_noise()
+                && self
+                    .spanning_normal()
+                    .try_unit()
+                    .is_some_and(|u| self.within(u, tolerance));
+            return Err(if cancelled {
+                "polygon's signed areas cancel to rounding noise (a self-intersecting outline \
+                 whose lobes have equal and opposite areas), so its plane is uncertain: give \
+                 its vertices in an axis plane (z = 0, say) and tilt it with a transform"
+            } else {
+                "polygon is not planar: a vertex is off its plane by more than 1e-4 of its size"
+            });
+        }
+        if self.newell_normal() == Vec3::ZERO && !self.encloses_area(unit, size) {
+            return Err(
+                "polygon is degenerate: it encloses no area (its outline runs back over itself)",
+            );
         }
         if self.rule == FillRule::Convex {
             let proj = Projection::along(n);
@@ -325,6 +391,63 @@ impl<R: Real> Polygon<'_, R> {
             }
         }
         Ok(())
+    }
+
+    /// Whether every vertex is within `tolerance` of the plane through `v_1` with unit
+    /// normal `unit`.
+    fn within(&self, unit: Vec3<R>, tolerance: R) -> bool {
+        let Some(&first) = self.vertices.first() else {
+            return false;
+        };
+        self.vertices.iter().all(|&v| {
+            let off = unit.dot(v - first);
+            off <= tolerance && -off <= tolerance
+        })
+    }
+
+    /// Whether every component of Newell's sum is within its rounding error: a few units
+    /// in the last place of the sum of its terms' magnitudes, per term.
+    fn newell_is_noise(&self) -> bool {
+        let Some(&origin) = self.vertices.first() else {
+            return true;
+        };
+        let (mut n, mut size) = (Vec3::ZERO, Vec3::ZERO);
+        for (a, b) in self.edges() {
+            let (a, b) = (a - origin, b - origin);
+            let terms = Vec3::new(
+                (a.y - b.y) * (a.z + b.z),
+                (a.z - b.z) * (a.x + b.x),
+                (a.x - b.x) * (a.y + b.y),
+            );
+            n = n + terms;
+            size = size + Vec3::new(terms.x.abs(), terms.y.abs(), terms.z.abs());
+        }
+        let steps = R::from_f64(4.0 * (self.vertices.len() as f64 + 2.0));
+        [(n.x, size.x), (n.y, size.y), (n.z, size.z)]
+            .iter()
+            .all(|&(sum, size)| sum.abs() <= steps * size.ulp())
+    }
+
+    /// Whether some point beside an edge is inside by the fill rule: a point a 1/1024 of
+    /// the polygon's `size` to either side of an edge's midpoint, for up to 64 edges spread
+    /// over the outline (so the check stays linear in the vertices). Only a polygon whose
+    /// Newell sum cancels needs it: a bow-tie has points inside beside its crossing edges,
+    /// an outline that runs back over itself none.
+    fn encloses_area(&self, unit: Vec3<R>, size: R) -> bool {
+        const PROBES: usize = 64;
+        let proj = Projection::along(unit);
+        let step = self.vertices.len().div_ceil(PROBES).max(1);
+        let offset = size * R::from_f64(1.0 / 1024.0);
+        let half = R::from_f64(0.5);
+        self.edges().step_by(step).any(|(a, b)| {
+            let Some(across) = unit.cross(b - a).try_unit() else {
+                return false;
+            };
+            let middle = a.add_scaled(half, b - a);
+            [offset, -offset]
+                .iter()
+                .any(|&d| self.contains_in(proj, middle.add_scaled(d, across)))
+        })
     }
 
     /// The plane hit `t` if the point is inside.
@@ -735,6 +858,122 @@ mod tests {
         }
     }
 
+    /// The issue's bow-tie in the plane y = 0: corners `(x, z)` = (-1, -1), (1, 1), (1, -1),
+    /// (-1, 1); two triangular lobes, right (`x > |z|`) and left (`x < -|z|`), area 2.
+    fn bowtie<R: Real>(nudge: f64) -> [Vec3<R>; 4] {
+        [
+            v(-1., 0., -1.),
+            v(1., 0., 1.),
+            v(1., 0., -1.),
+            v(-1., 0., 1. + nudge),
+        ]
+    }
+
+    fn bowtie_hits<R: Real>() {
+        let vs = bowtie::<R>(0.0);
+        for rule in [FillRule::NonZero, FillRule::EvenOdd] {
+            let poly = Polygon::new(&vs, rule);
+            assert_eq!(poly.newell_normal(), Vec3::ZERO, "the lobes cancel");
+            assert_eq!(poly.validate(), Ok(()), "{rule:?} in {}", R::NAME);
+            let n = poly.normal();
+            assert!(n.x == R::ZERO && n.z == R::ZERO && n.y != R::ZERO, "{n:?}");
+            // Rays along +y from y = -3: inside the lobes they hit at t = 3 with normal
+            // +-y; above and below the crossing they miss.
+            for (x, z, inside) in [
+                (0.5, 0.0, true),
+                (-0.5, 0.0, true),
+                (0.9, 0.8, true),
+                (-0.9, -0.8, true),
+                (0.0, 0.5, false),
+                (0.0, -0.5, false),
+                (0.5, 0.7, false),
+                (1.5, 0.0, false),
+            ] {
+                let ray = Ray::new(v(x, -3., z), v(0., 1., 0.));
+                let hit = poly.intersect(&ray, R::ZERO, inf());
+                assert_eq!(hit.is_some(), inside, "{rule:?} ({x}, {z})");
+                assert_eq!(poly.hits(&ray, R::ZERO, inf()), inside);
+                if let Some(hit) = hit {
+                    assert_eq!(hit.t, R::from_f64(3.0));
+                    assert_eq!(hit.normal.y.abs(), R::ONE);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_bowtie_whose_lobes_cancel_is_found_and_hit() {
+        bowtie_hits::<f64>();
+        bowtie_hits::<f32>();
+        bowtie_hits::<crate::Q16_16>();
+        bowtie_hits::<crate::Q32_32>();
+    }
+
+    #[test]
+    fn the_bowtie_is_hit_where_a_nudged_one_is() {
+        // One vertex moved by 1e-9 in the plane: Newell's sum no longer cancels (a tiny
+        // normal along +-y), and every ray of a grid hits the two alike.
+        let (exact, nudged) = (bowtie::<f64>(0.0), bowtie::<f64>(1e-9));
+        for rule in [FillRule::NonZero, FillRule::EvenOdd] {
+            let (a, b) = (Polygon::new(&exact, rule), Polygon::new(&nudged, rule));
+            assert_ne!(b.newell_normal(), Vec3::ZERO);
+            assert_eq!(b.validate(), Ok(()));
+            for i in 0..41 {
+                for k in 0..41 {
+                    let (x, z) = (
+                        -1.2 + 0.06 * f64::from(i) + 1e-3,
+                        -1.2 + 0.06 * f64::from(k),
+                    );
+                    let ray = Ray::new(v(x, -3., z), v(0.01, 1., -0.02));
+                    let (ha, hb) = (a.intersect(&ray, 0.0, 9.0), b.intersect(&ray, 0.0, 9.0));
+                    assert_eq!(ha.is_some(), hb.is_some(), "{rule:?} ({x}, {z})");
+                    if let (Some(ha), Some(hb)) = (ha, hb) {
+                        assert!((ha.t - hb.t).abs() < 1e-8, "{} {}", ha.t, hb.t);
+                        assert!((ha.normal.dot(hb.normal).abs() - 1.0).abs() < 1e-12);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_tilted_bowtie_is_found_or_told_apart_from_a_bent_polygon() {
+        // The bow-tie turned out of the axis planes: its lobes cancel to exactly zero or to
+        // rounding noise; either it is accepted on the spanning plane, or refused saying
+        // why (never "not planar").
+        let (c, s) = (0.8, 0.6);
+        let turn = |p: Vec3<f64>| v(c * p.x - s * p.y, s * p.x + c * p.y, p.z);
+        let tilt = |p: Vec3<f64>| v(p.x, c * p.y - s * p.z, s * p.y + c * p.z);
+        let vs = bowtie::<f64>(0.0).map(|p| turn(tilt(p)) + v(0.3, 0.7, 0.1));
+        match Polygon::new(&vs, FillRule::NonZero).validate() {
+            Ok(()) => assert_eq!(
+                Polygon::new(&vs, FillRule::NonZero).newell_normal(),
+                Vec3::ZERO
+            ),
+            Err(e) => assert!(e.contains("cancel to rounding noise"), "{e}"),
+        }
+        // A truly bent one is still called bent.
+        let mut bent = vs;
+        bent[3] = bent[3] + v(0.0, 0.0, 0.1);
+        let e = Polygon::new(&bent, FillRule::NonZero)
+            .validate()
+            .unwrap_err();
+        assert!(e.contains("not planar"), "{e}");
+    }
+
+    #[test]
+    fn polygons_whose_sum_does_not_cancel_keep_newells_normal() {
+        for vs in [
+            &square::<f64>()[..],
+            &l_shape()[..],
+            &pentagon()[..],
+            &pentagram()[..],
+        ] {
+            let poly = Polygon::new(vs, FillRule::NonZero);
+            assert_eq!(poly.normal(), poly.newell_normal());
+        }
+    }
+
     #[test]
     fn validate_names_the_problem() {
         let err = |vs: &[Vec3<f64>], rule| Polygon::new(vs, rule).validate().unwrap_err();
@@ -746,9 +985,16 @@ mod tests {
         assert!(err(&line, FillRule::NonZero).contains("degenerate"));
         let repeated = [v(0., 0., 0.), v(1., 0., 0.), v(1., 1., 0.), v(0., 0., 0.)];
         assert!(err(&repeated, FillRule::EvenOdd).contains("zero-length edge"));
-        // A figure eight: its two lobes cancel.
+        // A figure eight: its two lobes cancel in Newell's sum, but it encloses an area.
         let bowtie = [v(0., 0., 0.), v(1., 1., 0.), v(1., 0., 0.), v(0., 1., 0.)];
-        assert!(err(&bowtie, FillRule::NonZero).contains("degenerate"));
+        assert_eq!(Polygon::new(&bowtie, FillRule::NonZero).validate(), Ok(()));
+        assert!(err(&bowtie, FillRule::Convex).contains("not convex"));
+        // An outline that runs back over itself cancels too, and encloses nothing.
+        let back = [v(0., 0., 0.), v(1., 0., 0.), v(1., 1., 0.), v(1., 0., 0.)];
+        for rule in [FillRule::NonZero, FillRule::EvenOdd] {
+            assert!(err(&back, rule).contains("encloses no area"), "{rule:?}");
+        }
+        assert!(err(&line, FillRule::EvenOdd).contains("on one line"));
         let bent = [v(0., 0., 0.), v(1., 0., 0.), v(1., 1., 0.), v(0., 1., 0.01)];
         assert!(err(&bent, FillRule::NonZero).contains("not planar"));
         // Within the tolerance: 1e-5 of a unit square is accepted.
