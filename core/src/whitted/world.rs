@@ -135,6 +135,15 @@ impl<R: Real> World<'_, R> {
                 index,
                 reason,
             })?;
+            if let Shape::Sphere(s) = &o.shape
+                && let Err(reason) = sphere_fits(s.centre, s.radius)
+            {
+                return Err(SceneError::Invalid {
+                    what: "object",
+                    index,
+                    reason,
+                });
+            }
             if !o.transform.as_ref().is_none_or(carries_rays) {
                 return Err(SceneError::Invalid {
                     what: "object",
@@ -183,13 +192,39 @@ impl<R: Real> World<'_, R> {
     /// are bounded by spheres ([`reach`]); unbounded shapes count by their anchor point, so
     /// rays that travel far along a plane can still leave the format's range (they then see
     /// saturated, not wrong, values).
+    ///
+    /// The error names the culprit: an object too far from the eye itself, else of a pair
+    /// too far apart (two objects, or an object and a light) the one further from the eye. Pairs are checked only when the two
+    /// furthest from the eye could be too far apart (by the triangle inequality), so the
+    /// check is linear in the objects for every scene whose reach from the eye is below half
+    /// the limit.
     fn check_format_range(&self) -> Result<(), SceneError> {
         if !R::MAX_DISTANCE.is_finite() && !(R::MIN_RADIUS > 0.0) {
             return Ok(()); // f64, f32
         }
+        let limit = R::MAX_DISTANCE;
         let eye = match &self.camera {
             Camera::Minray { .. } => Vec3::ZERO,
             Camera::LookAt(c) => c.eye.to_f64(),
+        };
+        let too_far = |object, value| SceneError::WorldRange {
+            format: R::NAME,
+            object,
+            limit,
+            value,
+            too_small: false,
+        };
+        const LIGHT_TOO_FAR: &str = "it lies further from an object than this fixed-point \
+                                     format can square (cardray analyze names a format that \
+                                     holds the scene)";
+        // The two largest reaches from the eye, of objects and lights alike.
+        let mut furthest = [0.0_f64; 2];
+        let mut note = |reach: f64| {
+            if reach > furthest[0] {
+                furthest = [reach, furthest[0]];
+            } else if reach > furthest[1] {
+                furthest[1] = reach;
+            }
         };
         for (index, object) in self.objects.iter().enumerate() {
             if let Shape::Sphere(s) = &object.shape {
@@ -205,24 +240,54 @@ impl<R: Real> World<'_, R> {
                 }
             }
             let (centre, radius) = reach(object);
-            let mut span = distance(centre, eye) + radius;
-            for other in self.objects {
-                let (c, r) = reach(other);
-                span = span.max(distance(centre, c) + radius + r);
+            let from_eye = distance(centre, eye) + radius;
+            if !(from_eye <= limit) {
+                return Err(too_far(index, from_eye));
             }
-            for light in self.lights {
-                if let Some(p) = light_position(light) {
-                    span = span.max(distance(centre, p.to_f64()) + radius);
+            // A ray from one side of the object to the other.
+            if !(radius + radius <= limit) {
+                return Err(too_far(index, radius + radius));
+            }
+            note(from_eye);
+        }
+        // A light is only ever as far as the objects its shadow rays start from.
+        for light in self.lights {
+            if let Some(p) = light_position(light) {
+                note(distance(p.to_f64(), eye));
+            }
+        }
+        // |a - b| <= |a - eye| + |eye - b|, with room for rounding: no pair is too far apart.
+        if furthest[0] + furthest[1] <= limit * (1.0 - 1e-9) {
+            return Ok(());
+        }
+        for (i, a) in self.objects.iter().enumerate() {
+            let (ca, ra) = reach(a);
+            let a_from_eye = distance(ca, eye) + ra;
+            for (j, b) in self.objects.iter().enumerate().skip(i + 1) {
+                let (cb, rb) = reach(b);
+                let span = distance(ca, cb) + ra + rb;
+                if !(span <= limit) {
+                    let b_from_eye = distance(cb, eye) + rb;
+                    return Err(too_far(if b_from_eye > a_from_eye { j } else { i }, span));
                 }
             }
-            if !(span <= R::MAX_DISTANCE) {
-                return Err(SceneError::WorldRange {
-                    format: R::NAME,
-                    object: index,
-                    limit: R::MAX_DISTANCE,
-                    value: span,
-                    too_small: false,
-                });
+            for (index, light) in self.lights.iter().enumerate() {
+                let Some(p) = light_position(light) else {
+                    continue;
+                };
+                let p = p.to_f64();
+                let span = distance(ca, p) + ra;
+                if !(span <= limit) {
+                    return Err(if distance(p, eye) > a_from_eye {
+                        SceneError::Invalid {
+                            what: "light",
+                            index,
+                            reason: LIGHT_TOO_FAR,
+                        }
+                    } else {
+                        too_far(i, span)
+                    });
+                }
             }
         }
         Ok(())
@@ -245,6 +310,31 @@ fn carries_rays<R: Real>(t: &Transform<R>) -> bool {
             (k * k).is_finite()
         })
     })
+}
+
+/// Whether a sphere's hit test stays finite in its format: the test squares the radius and
+/// the distance from a ray's origin to the centre, and an overflow makes every ray miss, so
+/// a sphere of radius 1e308 (in `f64`; 2e19 in `f32`) would vanish without a word. The
+/// centre is measured from its own coordinates' origin (the eye, in most scenes). Fixed
+/// point saturates instead, and has its own range check.
+fn sphere_fits<R: Real>(centre: Vec3<R>, radius: R) -> Result<(), &'static str> {
+    if R::MAX_DISTANCE.is_finite() {
+        return Ok(());
+    }
+    if !(radius * radius).is_finite() {
+        return Err(
+            "sphere radius is too large for this number format: its square \
+                    overflows, so every ray would miss the sphere",
+        );
+    }
+    if !centre.dot(centre).is_finite() {
+        return Err(
+            "sphere centre is too far out for this number format: the square of \
+                    its distance from the origin overflows, so every ray would miss the \
+                    sphere",
+        );
+    }
+    Ok(())
 }
 
 /// Where a light's samples come from (directional lights have no position).
