@@ -21,7 +21,7 @@ use clap::Args;
 
 use crate::accel::{AUTO_MIN_PRIMITIVES, Choice};
 use crate::chart::{ChartScene, Config, ImageError, measure};
-use crate::formats::{Format, Maths};
+use crate::formats::{Format, Maths, short_number};
 use crate::parallel::{self, Threads};
 use crate::qemu;
 use crate::scene_file::{self, SceneFile, ShapeSpec, WorldFile};
@@ -112,7 +112,7 @@ pub fn original_arithmetic_acne_reach(file: &SceneFile) -> Option<f64> {
             let m = &s.material;
             m.diffuse != 0.0 || m.specular != 0.0 || m.transmission != 0.0
         })
-        .map(|s| s.centre.dot(s.centre).sqrt() + s.radius.abs())
+        .map(|s| s.centre.x.hypot(s.centre.y).hypot(s.centre.z) + s.radius.abs())
         .fold(0.0_f64, f64::max);
     (reach > ORIGINAL_ARITHMETIC_ACNE_FROM).then_some(reach)
 }
@@ -120,9 +120,10 @@ pub fn original_arithmetic_acne_reach(file: &SceneFile) -> Option<f64> {
 /// The advice for a scene [`original_arithmetic_acne_reach`] flags.
 pub fn original_arithmetic_advice(reach: f64) -> String {
     format!(
-        "spheres that start secondary rays reach {reach:.0} units from the eye, where f64's \
+        "spheres that start secondary rays reach {} units from the eye, where f64's \
          default (original) arithmetic self-shadows (0.01 % of shadow rays at 600, 2.4 % at \
-         6,000; docs/stability.md section 3): render with --hit-strategy robust"
+         6,000; docs/stability.md section 3): render with --hit-strategy robust",
+        short_number(reach)
     )
 }
 
@@ -884,21 +885,30 @@ mod tests {
 
     #[test]
     fn far_scenes_are_told_to_use_the_robust_arithmetic() {
-        let header = |y: f64| {
+        let header = |y: &str| {
             format!(
                 "#define DEPTH 2\n#define SIZE 16\n#define AOV 25\n#define NSPHERE 2\n\
                  AMBIENT = {{.1, .1, .1}};\nSPHERE = {{ 0., {y}, 0., 1., 1., 1., .9, .5, .2, 0., 0., 1. ,\n\
                  0., -6., 15., 1., 1., 1., 1000., 0., 0., 0., .6, 1. }};\n"
             )
         };
-        let near = scene_file::parse_minray_header(Path::new("near.h"), &header(6.0)).unwrap();
+        let near = scene_file::parse_minray_header(Path::new("near.h"), &header("6.")).unwrap();
         assert_eq!(original_arithmetic_acne_reach(&near), None);
         assert!(minray_requirements(&near).notes.is_empty());
         // The big light (radius 1000) starts no rays; the sphere at 2000 does.
-        let far = scene_file::parse_minray_header(Path::new("far.h"), &header(2000.0)).unwrap();
+        let far = scene_file::parse_minray_header(Path::new("far.h"), &header("2000.")).unwrap();
         assert_eq!(original_arithmetic_acne_reach(&far), Some(2000.9));
         let notes = minray_requirements(&far).notes;
         assert!(notes[0].contains("--hit-strategy robust"), "{notes:?}");
+        // Far beyond: the distance in short form, not 151 digits.
+        let farther =
+            scene_file::parse_minray_header(Path::new("far.h"), &header("1e150")).unwrap();
+        let notes = minray_requirements(&farther).notes;
+        assert!(
+            notes[0].contains("reach 1e150 units from the eye"),
+            "{notes:?}"
+        );
+        assert!(notes[0].len() < 300, "{notes:?}");
     }
 
     #[test]

@@ -64,6 +64,75 @@ impl Format {
     }
 }
 
+impl Format {
+    /// The largest magnitude the format holds (for messages): `f64::MAX`, `f32::MAX`, and
+    /// just under 2^31 and 2^15 for the fixed-point formats (whose raw integer's largest
+    /// value is their infinity).
+    pub fn largest(self) -> f64 {
+        match self {
+            Self::F64 => f64::MAX,
+            Self::F32 => f64::from(f32::MAX),
+            Self::Q32_32 => Q32_32::from_bits(i64::MAX - 1).to_f64(),
+            Self::Q16_16 => Q16_16::from_bits(i32::MAX - 1).to_f64(),
+        }
+    }
+
+    /// Whether `value` is a finite number the format holds (rather than rounding it to
+    /// infinity).
+    pub fn holds(self, value: f64) -> bool {
+        struct Holds(f64);
+        impl InFormat for Holds {
+            type Output = bool;
+            fn call<R: HostReal>(self) -> bool {
+                R::from_f64(self.0).is_finite()
+            }
+        }
+        value.is_finite() && with_format(self, Maths::Exact, Holds(value))
+    }
+}
+
+/// Why the file's finite number `value` became infinite in a render: the formats that do
+/// not hold it, with their ranges (`1e39 does not fit f32 (+-3.4e38), Q32.32 (+-2.1e9) or
+/// Q16.16 (+-32768)`), or `None` if every format holds it. A format's error about a
+/// non-finite number the file wrote as finite comes from one of these.
+pub fn misfit(value: f64) -> Option<String> {
+    let out: Vec<String> = Format::LISTED
+        .into_iter()
+        .filter(|f| value.is_finite() && !f.holds(value))
+        .map(|f| format!("{} (±{})", f.name(), short_number(f.largest())))
+        .collect();
+    let list = match out.as_slice() {
+        [] => return None,
+        [one] => one.clone(),
+        [rest @ .., last] => format!("{} or {last}", rest.join(", ")),
+    };
+    Some(format!("{} does not fit {list}", short_number(value)))
+}
+
+/// A number for a message, short at every magnitude: up to four significant digits from
+/// 0.001 to 10^6 (`181`, `356.3`, `0.01562`), otherwise in scientific form (`1e308`,
+/// `3.4e38`, `2.1e-9`), never the 309 digits of `{:.0}`.
+pub fn short_number(value: f64) -> String {
+    let magnitude = value.abs();
+    if value == 0.0 || !value.is_finite() {
+        return format!("{value}");
+    }
+    if (1e-3..1e6).contains(&magnitude) {
+        // Four significant digits: decimals for what the integer part leaves.
+        let digits = magnitude.log10().floor() as i32 + 1;
+        let decimals = (4 - digits).max(0) as usize;
+        let text = format!("{value:.decimals$}");
+        let text = if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            text
+        };
+        return text;
+    }
+    let text = format!("{value:.1e}");
+    text.replace(".0e", "e")
+}
+
 impl fmt::Display for Format {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -287,6 +356,45 @@ mod tests {
             );
         }
         assert_eq!(describe(Format::Q16_16, Maths::Fast), "Q16.16, fast maths");
+    }
+
+    #[test]
+    fn ranges_and_misfits_name_the_formats() {
+        assert_eq!(Format::F64.largest(), f64::MAX);
+        assert_eq!(Format::F32.largest(), f64::from(f32::MAX));
+        assert_eq!(Format::Q16_16.largest(), (i32::MAX - 1) as f64 / 65536.0);
+        assert_eq!(Format::Q32_32.largest(), 2147483648.0); // 2^31 - 2^-31, rounded
+        assert!(Format::Q32_32.holds(2147483647.0) && !Format::Q32_32.holds(2147483648.0));
+        assert!(Format::Q16_16.holds(-32767.5) && !Format::Q16_16.holds(40000.0));
+        assert_eq!(misfit(25.0), None);
+        assert_eq!(misfit(f64::INFINITY), None);
+        assert_eq!(
+            misfit(1e39).unwrap(),
+            "1e39 does not fit f32 (±3.4e38), Q32.32 (±2.1e9) or Q16.16 (±32768)"
+        );
+        assert_eq!(
+            misfit(-40000.0).unwrap(),
+            "-40000 does not fit Q16.16 (±32768)"
+        );
+        assert_eq!(
+            misfit(3e9).unwrap(),
+            "3e9 does not fit Q32.32 (±2.1e9) or Q16.16 (±32768)"
+        );
+    }
+
+    #[test]
+    fn short_numbers_stay_short() {
+        assert_eq!(short_number(1e308), "1e308");
+        assert_eq!(short_number(181.019), "181");
+        assert_eq!(short_number(356.3), "356.3");
+        assert_eq!(short_number(1.0 / 64.0), "0.01562");
+        assert_eq!(short_number(2.5e-9), "2.5e-9");
+        assert_eq!(short_number(123456.0), "123456");
+        assert_eq!(short_number(1234567.0), "1.2e6");
+        assert_eq!(short_number(0.0), "0");
+        assert_eq!(short_number(-7.0), "-7");
+        assert_eq!(short_number(f64::INFINITY), "inf");
+        assert!(short_number(f64::MAX).len() <= 8);
     }
 
     #[test]

@@ -11,8 +11,10 @@
 //! assert_eq!(error.to_string(), "scene.toml:7: sphere 1, radius: -1 is negative");
 //! ```
 
+mod line_starts;
 mod minray;
 mod toml_common;
+mod toml_depth;
 mod whitted;
 
 use std::fmt;

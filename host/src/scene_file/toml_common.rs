@@ -11,6 +11,8 @@ use serde::de::IgnoredAny;
 use toml::Spanned;
 
 use super::SceneFileError;
+use super::line_starts::LineStarts;
+use super::toml_depth::{MAX_DEPTH, too_deep};
 
 /// The format number this version reads.
 const FORMAT: i64 = 1;
@@ -47,20 +49,28 @@ pub(super) type Sides<'a> = (&'a Spanned<u32>, &'a Spanned<u32>);
 /// hold (a renderer's own tables are read by methods it adds).
 pub(super) struct Reader<'t> {
     pub(super) path: &'t Path,
-    pub(super) text: &'t str,
+    lines: LineStarts,
 }
 
 /// What each component of a three-number key is called.
 const XYZ: [&str; 3] = ["x", "y", "z"];
 const RGB: [&str; 3] = ["red", "green", "blue"];
 
-impl Reader<'_> {
+impl<'t> Reader<'t> {
+    /// A reader of `text`, found at `path`; its lines are indexed once.
+    pub(super) fn new(path: &'t Path, text: &str) -> Self {
+        Self {
+            path,
+            lines: LineStarts::new(text),
+        }
+    }
+
     pub(super) fn line<T>(&self, s: &Spanned<T>) -> u32 {
         self.line_at(s.span())
     }
 
     pub(super) fn line_at(&self, span: Range<usize>) -> u32 {
-        line_of(self.text, span.start)
+        self.lines.line(span.start)
     }
 
     pub(super) fn fail(&self, line: u32, message: String) -> SceneFileError {
@@ -175,7 +185,17 @@ impl Reader<'_> {
 /// refused for its format, and a file is read by the reader of its model, rather than
 /// refused for a key the other reader does not know.
 pub(super) fn probe(path: &Path, text: &str) -> Result<Model, SceneFileError> {
-    let r = Reader { path, text };
+    let r = Reader::new(path, text);
+    // Before toml reads it: a file nested deep enough recurses through the stack.
+    if let Some(offset) = too_deep(text) {
+        return Err(r.fail(
+            r.line_at(offset..offset),
+            format!(
+                "nested more than {MAX_DEPTH} levels deep (table headers, dotted keys, arrays \
+                 and inline tables together; a scene needs about 5)"
+            ),
+        ));
+    }
     // Every value is read as it comes, so only a syntax error, which names no key, stops it.
     let probe: Probe = toml::from_str(text).map_err(|e| toml_error(path, text, e, &NO_PLACES))?;
     if let Some(format) = probe.format
@@ -208,6 +228,20 @@ pub(super) fn probe(path: &Path, text: &str) -> Result<Model, SceneFileError> {
     }
 }
 
+/// Whether `text` holds no TOML at all: only blank lines and comments.
+pub(super) fn is_blank(text: &str) -> bool {
+    text.lines().all(|l| {
+        let l = l.trim_start();
+        l.is_empty() || l.starts_with('#')
+    })
+}
+
+/// The offset of the last byte that is not white space (0 for an empty text): where a file
+/// cut short ends.
+pub(super) fn last_byte(text: &str) -> usize {
+    text.trim_end().len().saturating_sub(1)
+}
+
 /// How a format names where in it toml found an error.
 pub(super) struct Places {
     /// The arrays of tables whose entries an error is numbered in (`sphere 2, centre: ...`).
@@ -237,8 +271,17 @@ pub(super) fn toml_error(
     places: &Places,
 ) -> SceneFileError {
     let span = error.span();
-    let line = span.as_ref().map(|s| line_of(text, s.start));
+    let line = span.as_ref().map(|s| LineStarts::new(text).line(s.start));
     let mut message = plain_words(error.message().trim_end());
+    // toml names neither the key given twice nor the table; its span holds the key.
+    if message == "duplicate key"
+        && let Some(key) = span.as_ref().and_then(|s| text.get(s.clone()))
+    {
+        message = format!(
+            "duplicate key `{}`: it is given twice in one table",
+            key.trim()
+        );
+    }
     if let Some(keys) = key_path(error) {
         let mut parts = keys.splitn(2, '.');
         let first = parts.next().unwrap_or_default();
@@ -292,42 +335,29 @@ fn plain_words(message: &str) -> String {
             "expected a whole number from 0 to 4294967295",
         )
         .replace("expected f64", "expected a number")
-}
-
-/// The 1-based line of byte `offset` of `text`.
-pub(super) fn line_of(text: &str, offset: usize) -> u32 {
-    let end = offset.min(text.len());
-    let newlines = text.as_bytes()[..end]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count();
-    u32::try_from(newlines + 1).unwrap_or(u32::MAX)
+        .replace(
+            "cannot recurse further; max recursion depth met",
+            "nested too deep (toml reads at most 80 levels)",
+        )
 }
 
 #[cfg(test)]
 mod tests {
     use std::path::Path;
 
-    use super::*;
     use crate::scene_file::parse_toml;
 
     #[test]
     fn model_classic_is_a_minray_scene_and_other_models_are_refused() {
-        let t = parse_toml(Path::new("t.toml"), "model = \"classic\"\n").unwrap();
-        assert!(t.spheres.is_empty());
+        let text = "model = \"classic\"\n[[sphere]]\ncentre = [0, 6, 0]\ncolour = [1, 1, 1]\n\
+                    radius = 1\n";
+        let t = parse_toml(Path::new("t.toml"), text).unwrap();
+        assert_eq!(t.spheres.len(), 1);
         let e = parse_toml(Path::new("t.toml"), "\nmodel = \"pbr\"\n").unwrap_err();
         assert_eq!(e.line, Some(2));
         assert!(
             e.message.starts_with("model: \"pbr\" is not a model"),
             "{e}"
         );
-    }
-
-    #[test]
-    fn line_of_counts_newlines_before_the_offset() {
-        assert_eq!(line_of("a\nb\nc", 0), 1);
-        assert_eq!(line_of("a\nb\nc", 2), 2);
-        assert_eq!(line_of("a\nb\nc", 4), 3);
-        assert_eq!(line_of("a\nb\nc", 99), 3);
     }
 }

@@ -22,6 +22,14 @@ use lex::{Kind, LineError, Token, c_number, lex};
 pub fn parse_minray_header(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> {
     let fail = |line: u32, message: String| SceneFileError::new(path, Some(line), message);
     let tokens = lex(text).map_err(|(line, message)| fail(line, message))?;
+    if tokens.iter().all(|t| t.kind == Kind::Newline) {
+        return Err(SceneFileError::new(
+            path,
+            None,
+            "the file is empty: a minray header needs DEPTH, SIZE, AOV, NSPHERE, AMBIENT and \
+             SPHERE (docs/scene-format.md)",
+        ));
+    }
     let parsed = Parser {
         tokens: &tokens,
         at: 0,
@@ -469,6 +477,14 @@ impl Found {
                 ),
             ));
         }
+        if count == 0 {
+            return Err((
+                nsphere.line,
+                "NSPHERE is 0: the scene would render as the ambient colour alone (a minray \
+                 scene needs at least one sphere)"
+                    .to_owned(),
+            ));
+        }
         let mut spheres = Vec::with_capacity(count);
         let mut sphere_lines = Vec::with_capacity(count);
         for chunk in numbers.chunks_exact(12) {
@@ -678,19 +694,36 @@ mod tests {
                     .to_owned()
             )
         );
-        assert_eq!(error("").0, Some(1));
+        assert_eq!(error("#define DEPTH 3\n").0, Some(1));
         assert!(
-            error("")
+            error("\n#define AOV 25\n")
                 .1
                 .starts_with("the header ends without `#define DEPTH`, `#define SIZE`")
         );
     }
 
     #[test]
-    fn zero_spheres_are_allowed() {
+    fn zero_spheres_and_empty_files_are_refused() {
         let text = "#define DEPTH 3\n#define SIZE 8\n#define AOV 25\n#define NSPHERE 0\n\
                     AMBIENT = {.1, .1, .1};\nSPHERE = {};\n";
-        assert!(parse(text).unwrap().spheres.is_empty());
+        assert_eq!(
+            error(text),
+            (
+                Some(4),
+                "NSPHERE is 0: the scene would render as the ambient colour alone (a minray \
+                 scene needs at least one sphere)"
+                    .to_owned()
+            )
+        );
+        for empty in ["", "\n\n", "/* nothing */\n// at all\n"] {
+            let e = parse(empty).unwrap_err();
+            assert_eq!(e.line, None);
+            assert!(
+                e.to_string()
+                    .starts_with("scene.h: the file is empty: a minray header"),
+                "{e}"
+            );
+        }
     }
 
     #[test]

@@ -11,6 +11,7 @@ use std::path::PathBuf;
 use cardray::{SceneError, Vec3, minray};
 
 use super::{SceneFileError, size_line};
+use crate::formats::{misfit, short_number};
 pub use header::parse_minray_header;
 pub use toml_scene::parse_toml;
 
@@ -122,15 +123,16 @@ impl SceneFile {
                 error.to_string(),
             ),
             SceneError::NonFiniteAmbient => {
-                let a = self.ambient;
-                match [a.x, a.y, a.z].iter().position(|v| !v.is_finite()) {
+                let a = [self.ambient.x, self.ambient.y, self.ambient.z];
+                // Infinite in the file, or (finite there) beyond the render's format.
+                let bad = a
+                    .iter()
+                    .position(|v| !v.is_finite())
+                    .or_else(|| a.iter().position(|&v| misfit(v).is_some()));
+                match bad {
                     Some(i) => (
                         self.lines.ambient[i],
-                        format!(
-                            "ambient, {}: {} is not a finite number",
-                            AMBIENT_FIELDS[i],
-                            [a.x, a.y, a.z][i]
-                        ),
+                        format!("ambient, {}: {}", AMBIENT_FIELDS[i], not_finite(a[i])),
                     ),
                     None => (None, error.to_string()),
                 }
@@ -139,13 +141,48 @@ impl SceneFile {
                 let value = self.spheres.get(sphere).map(|s| sphere_numbers(s)[field]);
                 let message = match value {
                     Some(v) => format!(
-                        "sphere {}, {}: {v} is not a finite number",
+                        "sphere {}, {}: {}",
                         sphere + 1,
-                        self.field_name(field)
+                        self.field_name(field),
+                        not_finite(v)
                     ),
                     None => error.to_string(),
                 };
                 (self.sphere_line(sphere, field), message)
+            }
+            SceneError::FormatRange {
+                format,
+                sphere,
+                limit,
+                value,
+                too_small,
+            } => {
+                let place = format!("sphere {}", sphere + 1);
+                if too_small {
+                    (
+                        self.sphere_line(sphere, 6),
+                        format!(
+                            "{place}, radius: {} is below {}, the least {format} renders \
+                             without self-intersection",
+                            short_number(value),
+                            short_number(limit)
+                        ),
+                    )
+                } else {
+                    let spans = if value.is_finite() {
+                        format!("this scene spans {}", short_number(value))
+                    } else {
+                        "this scene's coordinates exceed the format".to_owned()
+                    };
+                    (
+                        self.lines.spheres.get(sphere).and_then(|s| s.start),
+                        format!(
+                            "{place}: distances up to {} fit {format} (their squares must \
+                             fit); {spans}",
+                            short_number(limit)
+                        ),
+                    )
+                }
             }
             SceneError::NegativeRadius { sphere, radius } => (
                 self.sphere_line(sphere, 6),
@@ -189,11 +226,44 @@ impl SceneFile {
             variant: minray::Variant::Listing,
             hit_strategy: minray::HitStrategy::Original,
         };
-        match minray::Renderer::<f64>::new(&self.scene(), &settings) {
-            Ok(_) => Ok(self),
-            Err(e) => Err(self.locate(&e)),
+        if let Err(e) = minray::Renderer::<f64>::new(&self.scene(), &settings) {
+            return Err(self.locate(&e));
         }
+        // The hit test squares the radius and the centre's distance from the eye (the
+        // origin); an overflow makes every ray miss, so the sphere would vanish unseen.
+        for (i, s) in self.spheres.iter().enumerate() {
+            let (field, what) = if !(s.radius * s.radius).is_finite() {
+                (6, "radius")
+            } else if !s.centre.dot(s.centre).is_finite() {
+                (0, "distance from the eye")
+            } else {
+                continue;
+            };
+            let value = if field == 6 {
+                short_number(s.radius)
+            } else {
+                // The distance without overflowing on the way.
+                short_number(s.centre.x.hypot(s.centre.y).hypot(s.centre.z))
+            };
+            return Err(SceneFileError {
+                path: self.path.clone(),
+                line: self.sphere_line(i, field),
+                message: format!(
+                    "sphere {}, {}: {value} is too large: the square of its {what} overflows \
+                     f64, so every ray would miss the sphere",
+                    i + 1,
+                    if field == 6 { "radius" } else { "centre" },
+                ),
+            });
+        }
+        Ok(self)
     }
+}
+
+/// What is wrong with a number a format refused as not finite: infinite or NaN in the
+/// file, or finite there and beyond the format's range.
+fn not_finite(v: f64) -> String {
+    misfit(v).unwrap_or_else(|| format!("{v} is not a finite number"))
 }
 
 /// A sphere's twelve numbers in [`minray::SPHERE_FIELDS`] order.

@@ -13,7 +13,7 @@ use toml::Spanned;
 use super::{Format, Lines, SceneFile, SphereLines};
 use crate::scene_file::SceneFileError;
 use crate::scene_file::toml_common::{
-    Model, Num, Numbers, Places, Reader, entry_at, probe, toml_error,
+    Model, Num, Numbers, Places, Reader, entry_at, is_blank, last_byte, probe, toml_error,
 };
 
 /// `[render] size` when neither it nor `width`/`height` is given (the listing's `SIZE`).
@@ -90,13 +90,21 @@ struct SphereTable {
 /// The scene and the file's depth, size and angle of view are checked before it is
 /// returned; every error the file causes names its line.
 pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> {
-    let r = Reader { path, text };
+    let r = Reader::new(path, text);
     if let Model::Phong { line } = probe(path, text)? {
         return Err(r.fail(
             line,
             "model: this is a lecture (model = \"phong\") scene; only minray scenes (no model, \
              or model = \"classic\") are read here"
                 .to_owned(),
+        ));
+    }
+    if is_blank(text) {
+        return Err(SceneFileError::new(
+            path,
+            None,
+            "the file is empty: a minray TOML scene needs at least one [[sphere]] \
+             (docs/scene-format.md)",
         ));
     }
     let doc: Document = toml::from_str(text).map_err(|e| toml_error(path, text, e, &PLACES))?;
@@ -169,7 +177,7 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
         });
     }
 
-    SceneFile {
+    let file = SceneFile {
         path: path.to_path_buf(),
         spheres,
         ambient,
@@ -181,7 +189,16 @@ pub fn parse_toml(path: &Path, text: &str) -> Result<SceneFile, SceneFileError> 
         lines,
         format: Format::Toml,
     }
-    .checked()
+    .checked()?;
+    if file.spheres.is_empty() {
+        return Err(r.fail(
+            r.line_at(last_byte(text)..text.len()),
+            "the scene has no [[sphere]]: it would render as the ambient colour alone (is the \
+             file cut short?)"
+                .to_owned(),
+        ));
+    }
+    Ok(file)
 }
 
 /// How errors in this format are placed: in the `[[sphere]]` they are in, with a hint for
@@ -226,9 +243,26 @@ mod tests {
     }
 
     #[test]
-    fn an_empty_file_is_an_empty_scene() {
-        let s = parse_toml(Path::new("t.toml"), "").unwrap();
-        assert!(s.spheres.is_empty());
+    fn empty_files_and_scenes_without_spheres_are_refused() {
+        for empty in ["", "\n  \n", "# a comment\n\n   # another\n"] {
+            let e = parse_toml(Path::new("t.toml"), empty).unwrap_err();
+            assert_eq!(
+                e.to_string(),
+                "t.toml: the file is empty: a minray TOML scene needs at least one [[sphere]] \
+                 (docs/scene-format.md)"
+            );
+        }
+        // Cut short before its spheres: refused at its last line.
+        assert_eq!(
+            error("[render]\nsize = 64\ndepth = 3\n\n"),
+            (
+                Some(3),
+                "the scene has no [[sphere]]: it would render as the ambient colour alone (is \
+                 the file cut short?)"
+                    .to_owned()
+            )
+        );
+        assert_eq!(error("model = \"classic\"").0, Some(1));
     }
 
     #[test]
@@ -248,7 +282,8 @@ mod tests {
         assert_eq!((s.width, s.height, s.depth), (40, 30, 5));
         assert_eq!(s.aov_degrees.to_bits(), 40.5f64.to_bits());
         assert_eq!(s.variant, Some(minray::Variant::Card));
-        let s = parse_toml(Path::new("t.toml"), "[render]\nvariant = \"listing\"\n").unwrap();
+        let text = format!("[render]\nvariant = \"listing\"\n{SPHERE}");
+        let s = parse_toml(Path::new("t.toml"), &text).unwrap();
         assert_eq!(s.variant, Some(minray::Variant::Listing));
     }
 

@@ -1,10 +1,12 @@
 //! Where in a lecture scene a core error is: [`WorldFile::locate`] and the lines it reads.
 
 use cardray::accel::AccelKind;
-use cardray::{SceneError, whitted};
+use cardray::shapes::Extent;
+use cardray::{SceneError, Vec3, whitted};
 
-use super::{WorldFile, light_kind};
+use super::{ObjectSpec, ShapeSpec, WorldFile, light_kind};
 use crate::accel::Choice;
+use crate::formats::{misfit, short_number};
 use crate::scene_file::{SceneFileError, size_line};
 
 impl WorldFile {
@@ -14,7 +16,26 @@ impl WorldFile {
     ///
     /// Picture-size, depth, angle and sampling errors get a line only when the value in
     /// the error is the file's own (a value from the command line has no line).
+    ///
+    /// An error about a number that the file writes as finite but the render's format
+    /// cannot hold (`1e39` in `f32`, `40000` in Q16.16) says so, with the format's range;
+    /// the fixed-point range check's error names the object it blames and its line.
     pub fn locate(&self, error: &SceneError) -> SceneFileError {
+        // The file was checked in f64 when it was read: an error about its objects, lights,
+        // materials or camera comes from a render in another format.
+        self.place(error, true)
+    }
+
+    /// [`Self::locate`]; `converted` when the error may come from a format other than f64
+    /// (every number the file gives is then a suspect for not fitting it).
+    fn place(&self, error: &SceneError, converted: bool) -> SceneFileError {
+        if converted && let Some((line, message)) = self.misfit(error) {
+            return SceneFileError {
+                path: self.path.clone(),
+                line,
+                message,
+            };
+        }
         let l = &self.lines;
         let s = &self.settings;
         let (line, message) = match *error {
@@ -68,6 +89,43 @@ impl WorldFile {
                 (line, format!("{place}: {reason}"))
             }
             SceneError::NonFiniteAmbient => (l.ambient, error.to_string()),
+            SceneError::WorldRange {
+                format,
+                object,
+                limit,
+                value,
+                too_small,
+            } => {
+                let item = l.objects.get(object);
+                let place = self.object_place(object);
+                if too_small {
+                    (
+                        item.map(|i| i.field("radius")),
+                        format!(
+                            "{place}, radius: {} is below {}, the least {format} renders",
+                            short_number(value),
+                            short_number(limit)
+                        ),
+                    )
+                } else {
+                    let reach = if value.is_finite() {
+                        format!(
+                            "this object reaches {} from the eye, an object or a light",
+                            short_number(value)
+                        )
+                    } else {
+                        "this object's coordinates exceed the format".to_owned()
+                    };
+                    (
+                        item.map(|i| i.line),
+                        format!(
+                            "{place}: distances up to {} fit {format} (their squares must \
+                             fit); {reach}",
+                            short_number(limit)
+                        ),
+                    )
+                }
+            }
             SceneError::Invalid {
                 what,
                 index,
@@ -174,6 +232,141 @@ impl WorldFile {
         }
     }
 
+    /// For an error a format other than f64 caused by rounding one of the file's finite
+    /// numbers to infinity: the line and message naming that number and the formats that
+    /// cannot hold it. `None` for any other error.
+    fn misfit(&self, error: &SceneError) -> Option<(Option<u32>, String)> {
+        let l = &self.lines;
+        let (item, place, numbers) = match *error {
+            SceneError::Invalid {
+                what: "object",
+                index,
+                ..
+            }
+            | SceneError::NoSuchMaterial { object: index, .. } => (
+                l.objects.get(index),
+                self.object_place(index),
+                self.objects.get(index).map(|o| self.object_numbers(o))?,
+            ),
+            SceneError::Invalid {
+                what: "light",
+                index,
+                ..
+            } => (
+                l.lights.get(index),
+                self.light_place(index),
+                light_numbers(self.lights.get(index)?),
+            ),
+            SceneError::Invalid {
+                what: "material",
+                index,
+                ..
+            } => {
+                let m = &self.materials.get(index)?.material;
+                let numbers = vec![
+                    ("colour", m.colour.x),
+                    ("colour", m.colour.y),
+                    ("colour", m.colour.z),
+                    ("ambient", m.ambient),
+                    ("diffuse", m.diffuse),
+                    ("specular", m.specular),
+                    ("reflection", m.reflection),
+                    ("transmission", m.transmission),
+                    ("ior", m.refractive_index),
+                ];
+                (l.materials.get(index), self.material_place(index), numbers)
+            }
+            SceneError::Camera(_) | SceneError::AngleOfView(_) => match self.camera {
+                whitted::Camera::LookAt(c) => {
+                    let mut numbers = Vec::new();
+                    for (key, v) in [("eye", c.eye), ("target", c.target), ("up", c.up)] {
+                        numbers.extend([(key, v.x), (key, v.y), (key, v.z)]);
+                    }
+                    numbers.push(("aperture", c.aperture));
+                    numbers.push(("focus_distance", c.focus_distance));
+                    (l.camera.as_ref(), "camera".to_owned(), numbers)
+                }
+                whitted::Camera::Minray { .. } => return None,
+            },
+            SceneError::NonFiniteAmbient => {
+                let a = self.ambient;
+                let (key, v) = [a.x, a.y, a.z]
+                    .into_iter()
+                    .find_map(|v| misfit(v).map(|m| ("ambient", m)))?;
+                return Some((l.ambient, format!("{key}: {v}")));
+            }
+            SceneError::Invalid {
+                what: "background", ..
+            } => {
+                let b = self.background;
+                let v = [b.x, b.y, b.z].into_iter().find_map(misfit)?;
+                return Some((l.background, format!("background: {v}")));
+            }
+            _ => return None,
+        };
+        let (key, why) = numbers
+            .into_iter()
+            .find_map(|(key, v)| misfit(v).map(|m| (key, m)))?;
+        let line = item.map(|i| i.field(key));
+        Some((line, format!("{place}, {key}: {why}")))
+    }
+
+    /// An object's numbers and the keys that give them (its shape's, then its transform's).
+    fn object_numbers(&self, o: &ObjectSpec<f64>) -> Vec<(&'static str, f64)> {
+        let mut n = Vec::new();
+        let point =
+            |n: &mut Vec<_>, key, p: Vec3<f64>| n.extend([(key, p.x), (key, p.y), (key, p.z)]);
+        let extent = |n: &mut Vec<_>, e: Extent<f64>| {
+            if let Extent::Capped { z_min, z_max } = e {
+                n.extend([("capped", z_min), ("capped", z_max)]);
+            }
+        };
+        match o.shape {
+            ShapeSpec::Sphere { centre, radius } => {
+                point(&mut n, "centre", centre);
+                n.push(("radius", radius));
+            }
+            ShapeSpec::Plane { point: p, normal } => {
+                point(&mut n, "point", p);
+                point(&mut n, "normal", normal);
+            }
+            ShapeSpec::Cylinder { radius, extent: e } => {
+                n.push(("radius", radius));
+                extent(&mut n, e);
+            }
+            ShapeSpec::Cone { extent: e } => extent(&mut n, e),
+            ShapeSpec::Box { min, max } => {
+                point(&mut n, "min", min);
+                point(&mut n, "max", max);
+            }
+            ShapeSpec::Triangle { vertices, normals } => {
+                for v in vertices {
+                    point(&mut n, "vertices", v);
+                }
+                for v in normals.into_iter().flatten() {
+                    point(&mut n, "normals", v);
+                }
+            }
+            ShapeSpec::Polygon { vertices, .. } => {
+                for &v in self.vertex_arrays.get(vertices).into_iter().flatten() {
+                    point(&mut n, "vertices", v);
+                }
+            }
+            ShapeSpec::Mesh { mesh } => {
+                for &v in self.meshes.get(mesh).map_or(&[][..], |m| &m.positions[..]) {
+                    point(&mut n, "file", v);
+                }
+            }
+        }
+        if let Some(t) = &o.transform {
+            let w = t.to_world();
+            for row in w.rows.iter().chain([&w.translation]) {
+                point(&mut n, "transform", *row);
+            }
+        }
+        n
+    }
+
     /// Checks the world and the file's own settings as [`whitted::Renderer::new`] will; the
     /// parser ends with this.
     pub(super) fn checked(self) -> Result<Self, SceneFileError> {
@@ -184,9 +377,48 @@ impl WorldFile {
             });
         match result {
             Ok(()) => Ok(self),
-            Err(e) => Err(self.locate(&e)),
+            Err(e) => Err(self.place(&e, false)),
         }
     }
+}
+
+/// A light's numbers and the keys that give them (`intensity` is folded into `colour`).
+fn light_numbers(light: &whitted::Light<f64>) -> Vec<(&'static str, f64)> {
+    let mut n = Vec::new();
+    let mut point = |key, p: Vec3<f64>| n.extend([(key, p.x), (key, p.y), (key, p.z)]);
+    match *light {
+        whitted::Light::Point { position, colour } => {
+            point("position", position);
+            point("colour", colour);
+        }
+        whitted::Light::Directional { direction, colour } => {
+            point("direction", direction);
+            point("colour", colour);
+        }
+        whitted::Light::Sphere {
+            centre,
+            radius,
+            colour,
+            ..
+        } => {
+            point("centre", centre);
+            point("colour", colour);
+            n.push(("radius", radius));
+        }
+        whitted::Light::Rectangle {
+            corner,
+            edge_u,
+            edge_v,
+            colour,
+            ..
+        } => {
+            point("corner", corner);
+            point("edge_u", edge_u);
+            point("edge_v", edge_v);
+            point("colour", colour);
+        }
+    }
+    n
 }
 
 /// The key of an object a core reason is about: the first key the file wrote whose words

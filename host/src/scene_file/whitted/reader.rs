@@ -20,7 +20,9 @@ use super::{
 };
 use crate::accel::Choice;
 use crate::scene_file::SceneFileError;
-use crate::scene_file::toml_common::{Model, Num, NumberRows, Numbers, Reader, probe, toml_error};
+use crate::scene_file::toml_common::{
+    Model, Num, NumberRows, Numbers, Reader, last_byte, probe, toml_error,
+};
 use crate::shape_kinds::{SHAPE_KINDS, shape_kind};
 
 /// Reads a lecture scene (`model = "phong"`; see `docs/scene-format.md`). `path` is used in
@@ -37,7 +39,7 @@ pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileE
         ));
     }
     let doc: Document = toml::from_str(text).map_err(|e| toml_error(path, text, e, &PLACES))?;
-    let r = Reader { path, text };
+    let r = Reader::new(path, text);
     let mut lines = WorldLines::default();
 
     let ambient = match &doc.ambient {
@@ -59,9 +61,12 @@ pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileE
     let camera = r.camera(doc.camera.as_ref(), &mut lines)?;
 
     let mut materials: Vec<NamedMaterial> = Vec::with_capacity(doc.material.len());
+    // Each material's index by name: objects name theirs, and 10^4 of each must not take
+    // 10^8 comparisons.
+    let mut names: HashMap<String, usize> = HashMap::with_capacity(doc.material.len());
     for (i, table) in doc.material.iter().enumerate() {
         let (m, item) = r.material(i, table)?;
-        if let Some(first) = materials.iter().position(|o| o.name == m.name) {
+        if let Some(&first) = names.get(&m.name) {
             return Err(r.fail(
                 item.field("name"),
                 format!(
@@ -73,6 +78,7 @@ pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileE
                 ),
             ));
         }
+        names.insert(m.name.clone(), i);
         materials.push(m);
         lines.materials.push(item);
     }
@@ -88,12 +94,16 @@ pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileE
     let mut vertex_arrays = Vec::new();
     let mut meshes = Meshes::default();
     for (i, table) in doc.object.iter().enumerate() {
-        let (object, item) = r.object(i, table, &materials, &mut vertex_arrays, &mut meshes)?;
+        let known = Materials {
+            all: &materials,
+            names: &names,
+        };
+        let (object, item) = r.object(i, table, known, &mut vertex_arrays, &mut meshes)?;
         objects.push(object);
         lines.objects.push(item);
     }
 
-    WorldFile {
+    let file = WorldFile {
         path: path.to_path_buf(),
         settings,
         accel,
@@ -107,7 +117,23 @@ pub fn parse_world_toml(path: &Path, text: &str) -> Result<WorldFile, SceneFileE
         meshes: meshes.files,
         lines,
     }
-    .checked()
+    .checked()?;
+    if file.objects.is_empty() {
+        return Err(r.fail(
+            r.line_at(last_byte(text)..text.len()),
+            "the scene has no [[object]]: it would render as the background alone (is the \
+             file cut short?)"
+                .to_owned(),
+        ));
+    }
+    Ok(file)
+}
+
+/// The file's materials, and each one's index by name.
+#[derive(Clone, Copy)]
+struct Materials<'m> {
+    all: &'m [NamedMaterial],
+    names: &'m HashMap<String, usize>,
 }
 
 /// The meshes read so far, and which OBJ file (and smoothing) each came from, so a file
@@ -565,7 +591,7 @@ impl Reader<'_> {
         &self,
         i: usize,
         table: &Spanned<ObjectTable>,
-        materials: &[NamedMaterial],
+        materials: Materials<'_>,
         vertex_arrays: &mut Vec<Vec<Vec3<f64>>>,
         meshes: &mut Meshes,
     ) -> Result<(ObjectSpec<f64>, Item), SceneFileError> {
@@ -618,20 +644,25 @@ impl Reader<'_> {
 
         let material = {
             let name = t.material.get_ref();
-            match materials.iter().position(|m| &m.name == name) {
-                Some(m) => m,
+            match materials.names.get(name) {
+                Some(&m) => m,
                 None => {
-                    let known = if materials.is_empty() {
+                    let known = if materials.all.is_empty() {
                         "the file defines no [[material]]".to_owned()
                     } else {
-                        format!(
-                            "the file's materials are {}",
-                            materials
-                                .iter()
-                                .map(|m| format!("`{}`", m.name))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        )
+                        // A file of thousands of materials gets a line, not a page.
+                        const LISTED: usize = 12;
+                        let all = materials.all;
+                        let listed: Vec<String> = all
+                            .iter()
+                            .take(LISTED)
+                            .map(|m| format!("`{}`", m.name))
+                            .collect();
+                        let more = match all.len().saturating_sub(LISTED) {
+                            0 => String::new(),
+                            n => format!(" and {n} more"),
+                        };
+                        format!("the file's materials are {}{more}", listed.join(", "))
                     };
                     return Err(self.fail(
                         item.field("material"),

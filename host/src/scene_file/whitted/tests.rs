@@ -21,9 +21,12 @@ fn error(text: &str) -> (Option<u32>, String) {
 
 const HEAD: &str = "model = \"phong\"\n[[material]]\nname = \"m\"\n";
 
+/// One sphere of material `m`, after [`HEAD`].
+const SPHERE: &str = "[[object]]\nshape = \"sphere\"\nmaterial = \"m\"\n";
+
 #[test]
-fn an_empty_world_gets_the_defaults() {
-    let w = parse("model = \"phong\"\n").unwrap();
+fn a_world_of_one_sphere_gets_the_defaults() {
+    let w = parse(&format!("{HEAD}{SPHERE}")).unwrap();
     assert_eq!(
         (w.settings.width, w.settings.height, w.settings.depth),
         (512, 512, 5)
@@ -32,7 +35,25 @@ fn an_empty_world_gets_the_defaults() {
     assert_eq!(w.settings.seed, 0);
     assert_eq!(w.camera, whitted::Camera::Minray { aov_degrees: 25.0 });
     assert_eq!(w.ambient, Vec3::new(0.0, 0.0, 0.0));
-    assert!(w.objects.is_empty() && w.lights.is_empty() && w.materials.is_empty());
+    assert!(w.lights.is_empty() && w.materials.len() == 1 && w.objects.len() == 1);
+}
+
+#[test]
+fn a_world_without_objects_is_refused_at_its_end() {
+    assert_eq!(
+        error("model = \"phong\"\n[render]\nsize = 16\n\n[[material]]\nname = \"m\"\n\n"),
+        (
+            Some(6),
+            "the scene has no [[object]]: it would render as the background alone (is the file \
+             cut short?)"
+                .to_owned()
+        )
+    );
+    // A setting the file gets wrong is named first.
+    assert_eq!(
+        error("model = \"phong\"\n[render]\ndepth = 17\n").0,
+        Some(3)
+    );
 }
 
 #[test]
@@ -574,7 +595,10 @@ fn settings_and_camera_errors_point_at_their_key() {
 
 #[test]
 fn locate_gives_lines_only_for_the_files_own_settings() {
-    let w = parse("model = \"phong\"\n[render]\nsize = 16\ndepth = 3\n").unwrap();
+    let text = format!(
+        "model = \"phong\"\n[render]\nsize = 16\ndepth = 3\n[[material]]\nname = \"m\"\n{SPHERE}"
+    );
+    let w = parse(&text).unwrap();
     let e = SceneError::DepthTooLarge { depth: 3, max: 16 };
     assert_eq!(w.locate(&e).line, Some(4));
     let e = SceneError::DepthTooLarge { depth: 30, max: 16 };

@@ -1,9 +1,11 @@
 //! An object's `transform`: its steps, each checked, composed into one [`geom::Transform`].
 
+use cardray::geom::TransformError;
 use cardray::{Vec3, geom};
 use toml::Spanned;
 
 use super::schema::StepTable;
+use crate::formats::short_number;
 use crate::scene_file::SceneFileError;
 use crate::scene_file::toml_common::Reader;
 
@@ -125,7 +127,7 @@ impl Reader<'_> {
                 unreachable!("one step kind was checked to be given")
             };
             if let Err(e) = geom::Transform::try_from_glam(affine) {
-                return Err(self.fail(line, format!("{here}: {}", e.reason())));
+                return Err(self.fail(line, format!("{here}: {}", why_refused(affine, e))));
             }
             total = affine * total;
         }
@@ -134,8 +136,46 @@ impl Reader<'_> {
             .map_err(|e| {
                 self.fail(
                     self.line(steps),
-                    format!("{place}, transform: {}", e.reason()),
+                    format!("{place}, transform: {}", why_refused(total, e)),
                 )
             })
+    }
+}
+
+/// Why [`geom::Transform::try_from_glam`] refused `a`, in the scene author's terms: its
+/// steps' numbers are finite, so a non-finite entry is an overflow of their composition;
+/// and a "singular" matrix is one of a zero (or parallel) axis, a scale too small to carry
+/// rays into, or scales too far apart for f64 to invert.
+fn why_refused(a: glam::DAffine3, e: TransformError) -> String {
+    if e == TransformError::NonFinite {
+        return format!(
+            "the steps compose to numbers beyond f64's range (±{}): the transform overflows",
+            short_number(f64::MAX)
+        );
+    }
+    let m = a.matrix3;
+    // The length of each axis' image: the scale along it (without overflowing).
+    let scales = [m.x_axis, m.y_axis, m.z_axis].map(|c| c.x.hypot(c.y).hypot(c.z));
+    let largest = scales.iter().copied().fold(0.0, f64::max);
+    let smallest = scales.iter().copied().fold(f64::INFINITY, f64::min);
+    // Local-space rays square coordinates times the inverse's entries (about 1/scale): the
+    // core refuses inverse entries above 2^495.
+    let least_scale = f64::powi(2.0, -495);
+    if smallest == 0.0 || !(smallest < largest * 1e-150 || smallest < least_scale) {
+        e.reason().to_owned()
+    } else if smallest < least_scale {
+        format!(
+            "the transform shrinks space too far for f64 (a scale of {}; below about {} the \
+             rays carried into the object overflow)",
+            short_number(smallest),
+            short_number(least_scale)
+        )
+    } else {
+        format!(
+            "the transform's scales are too far apart for f64 to invert ({} against {}): \
+             its inverse overflows",
+            short_number(largest),
+            short_number(smallest)
+        )
     }
 }
