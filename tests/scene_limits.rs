@@ -71,7 +71,7 @@ fn a_scene_of_20000_objects_loads_and_its_last_line_is_right() {
     // The last object's table starts 5 lines before the end (its blank line is not counted).
     assert_eq!(w.object_line(n - 1), Some(last_line - 4));
     // An error in the last object names its own line, counted from the table.
-    let bad = format!("{}radiuss = 1\n", text);
+    let bad = format!("{text}radiuss = 1\n");
     let e = parse_world_toml(Path::new("big.toml"), &bad).unwrap_err();
     assert_eq!(e.line, Some(last_line + 1), "{e}");
     assert!(

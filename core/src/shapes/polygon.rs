@@ -358,7 +358,11 @@ impl<R: Real> Polygon<'_, R> {
                 "polygon is not planar: a vertex is off its plane by more than 1e-4 of its size"
             });
         }
-        if self.newell_normal() == Vec3::ZERO && !self.encloses_area(unit, size) {
+        // (A convex polygon's sum never cancels: the convexity check below refuses it.)
+        if self.rule != FillRule::Convex
+            && self.newell_normal() == Vec3::ZERO
+            && !self.encloses_area(unit, size)
+        {
             return Err(
                 "polygon is degenerate: it encloses no area (its outline runs back over itself)",
             );
@@ -942,9 +946,10 @@ mod tests {
         // rounding noise; either it is accepted on the spanning plane, or refused saying
         // why (never "not planar").
         let (c, s) = (0.8, 0.6);
-        let turn = |p: Vec3<f64>| v(c * p.x - s * p.y, s * p.x + c * p.y, p.z);
-        let tilt = |p: Vec3<f64>| v(p.x, c * p.y - s * p.z, s * p.y + c * p.z);
-        let vs = bowtie::<f64>(0.0).map(|p| turn(tilt(p)) + v(0.3, 0.7, 0.1));
+        let turn = |p: Vec3<f64>| -> Vec3<f64> { v(c * p.x - s * p.y, s * p.x + c * p.y, p.z) };
+        let tilt = |p: Vec3<f64>| -> Vec3<f64> { v(p.x, c * p.y - s * p.z, s * p.y + c * p.z) };
+        let shift: Vec3<f64> = v(0.3, 0.7, 0.1);
+        let vs = bowtie::<f64>(0.0).map(|p| turn(tilt(p)) + shift);
         match Polygon::new(&vs, FillRule::NonZero).validate() {
             Ok(()) => assert_eq!(
                 Polygon::new(&vs, FillRule::NonZero).newell_normal(),
@@ -954,7 +959,7 @@ mod tests {
         }
         // A truly bent one is still called bent.
         let mut bent = vs;
-        bent[3] = bent[3] + v(0.0, 0.0, 0.1);
+        bent[3] = bent[3] + Vec3::new(0.0, 0.0, 0.1);
         let e = Polygon::new(&bent, FillRule::NonZero)
             .validate()
             .unwrap_err();
