@@ -338,7 +338,6 @@ fn the_fixed_point_range_check_blames_the_object_out_of_range() {
 
 /// The picture of a lecture scene, rendered in f64.
 fn pixels(file: &cardray_host::scene_file::WorldFile) -> Vec<cardray::Rgb8> {
-    use cardray::PixelRenderer as _;
     world_job(file)
         .with_renderer(Format::F64, Maths::Exact, |r, _| {
             let width = r.width() as usize;
