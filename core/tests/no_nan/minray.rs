@@ -47,7 +47,7 @@ struct Case {
     first: Look,
     /// The other spheres: direction, distance and radius exponents, look.
     others: Vec<((f64, f64), i32, i32, Look)>,
-    /// The angle of view, `10^(k/4)` degrees (at most 179.9).
+    /// The angle of view, `10^(k/4)` degrees.
     aov: i32,
     card: bool,
     robust: bool,
