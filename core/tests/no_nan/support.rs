@@ -2,6 +2,7 @@
 //! traced, a tally of what the core refused, and the pixel check.
 
 use std::cell::Cell;
+use std::time::Instant;
 
 use cardray::{Real, Vec3};
 use proptest::strategy::Strategy;
@@ -43,6 +44,7 @@ pub(crate) fn run<S: Strategy>(
     strategy: S,
     check: impl Fn(S::Value) -> Result<Outcome, TestCaseError>,
 ) {
+    let started = Instant::now();
     let cases = Cell::new(0u64);
     let refused = Cell::new(0u64);
     let traced = Cell::new(0u64);
@@ -93,10 +95,11 @@ pub(crate) fn run<S: Strategy>(
         }
     }
     println!(
-        "{name}: {} cases, {} refused by the core, {} camera rays traced, every pixel finite",
+        "{name}: {} cases, {} refused by the core, {} camera rays traced, every pixel finite ({:.1} s)",
         cases.get(),
         refused.get(),
-        traced.get()
+        traced.get(),
+        started.elapsed().as_secs_f64()
     );
     assert!(
         traced.get() * 2 >= rays,

@@ -197,7 +197,7 @@ fn arrays<R: Real>(primitive: Primitive, form: u8) -> Arrays<R> {
         Primitive::Mesh => {
             let vertices: Vec<V> = TETRA.iter().map(|&[x, y, z]| Vec3::new(x, y, z)).collect();
             let centre = Vec3::new(0.25, 0.25, 0.25);
-            let normals = if form % 2 == 0 {
+            let normals = if form.is_multiple_of(2) {
                 vertices
                     .iter()
                     .map(|&p| (p - centre).unit())
@@ -223,7 +223,7 @@ fn arrays<R: Real>(primitive: Primitive, form: u8) -> Arrays<R> {
 }
 
 fn extent<R: Real>(form: u8) -> Extent<R> {
-    if form % 2 == 0 {
+    if form.is_multiple_of(2) {
         Extent::Capped {
             z_min: -R::ONE,
             z_max: R::ONE,
@@ -250,7 +250,7 @@ fn shape<'a, R: Real>(
         Primitive::Box => Shape::AaBox(AaBox::new(v([-1.0; 3]), v([1.0; 3]))),
         Primitive::Triangle => {
             let vertices = TRIANGLE.map(v);
-            let normals = (form % 2 == 0).then(|| {
+            let normals = form.is_multiple_of(2).then(|| {
                 [[-0.3, -0.3, 1.0], [0.3, -0.3, 1.0], [0.0, 0.4, 1.0]]
                     .map(|n| Vec3::<R>::from_f64(Vec3::new(n[0], n[1], n[2]).unit()))
             });
@@ -433,7 +433,8 @@ fn aimed(primitive: Primitive, case: &Case) -> Option<Aimed> {
 /// The highlight exponent of the sharp material in the default tests. With 100,000 a
 /// Q16.16 pixel saturates to infinity: a light direction normalised as `v * (1 / |v|)` is
 /// up to about 1e-3 longer than 1 at distances near 100, `R.E` then exceeds 1, and its
-/// 100,000th power overflows (`whitted_sharp_highlight`, ignored until the tracer clamps it).
+/// 100,000th power overflows (`whitted_sharp_highlight`, ignored until the tracer keeps it
+/// at most 1).
 const SHARP: u32 = 1000;
 
 fn material<R: Real>(k: usize, sharp: u32) -> whitted::Material<R> {
@@ -624,14 +625,46 @@ fn every_format(primitive: Primitive, rays: u64) {
     sweep::<Q32_32>(primitive, SHARP, rays);
 }
 
-/// A known failure (see [`SHARP`]): shininess 100,000 under an area light 100 away gives
-/// an infinite Q16.16 pixel for the cylinder, cone and box (and any shape, given rays).
+/// A known failure (see [`SHARP`]), the case the sweep shrank to: a capped unit cylinder,
+/// a ray along its side 0.1 inside it from 100 away, shininess 100,000 under a rectangle
+/// light: the Q16.16 centre pixel is infinite (f64 is finite). Ignored until the tracer
+/// keeps `R.E` at most 1.
 #[test]
-#[ignore]
+#[ignore = "known failure: Q16.16 highlight overflow, see SHARP"]
 fn whitted_sharp_highlight() {
-    for primitive in [Primitive::Cylinder, Primitive::Cone, Primitive::Box] {
-        sweep::<f64>(primitive, 100_000, QUICK);
-        sweep::<Q16_16>(primitive, 100_000, QUICK);
+    let case = Case {
+        form: 2,
+        scale: [0, 0, 0],
+        uniform: false,
+        rotation: (0.0, 0.339_258_815_307_274_5, 0.391_126_494_344_878_6),
+        shift: (0.0, 0.0, 0),
+        aim: Aim::Parallel,
+        at: (0.0, 0.0),
+        heading: 0.0,
+        side: -1,
+        gap: 1,
+        distance: 4,
+        eye: (0.0, 0.0),
+        target: (0.0, 0.0, 0.0),
+        fov: 0,
+        up: (0.0, 0.0),
+        material: 3,
+        lights: 8,
+        depth: 1,
+        sampling: 0,
+    };
+    for sharp in [SHARP, 100_000] {
+        let f64_result = check::<f64>(Primitive::Cylinder, sharp, case.clone());
+        assert!(
+            matches!(f64_result, Ok(Outcome::Traced(_))),
+            "f64, shininess {sharp}"
+        );
+        let q16_result = check::<Q16_16>(Primitive::Cylinder, sharp, case.clone());
+        assert!(
+            matches!(q16_result, Ok(Outcome::Traced(_))),
+            "Q16.16, shininess {sharp}: {:?}",
+            q16_result.err()
+        );
     }
 }
 
