@@ -8,12 +8,14 @@
 
 use std::path::Path;
 
-use cardray::{PixelRenderer, Rgb8, Vec3, whitted};
+use cardray::{Rgb8, Vec3, whitted};
 use cardray_host::accel::Choice;
 use cardray_host::formats::{Format, HostReal, InFormat, Maths, with_format};
 use cardray_host::obj::MeshFile;
 use cardray_host::render::{AnyRenderer, Job, MinraySettings};
-use cardray_host::scene_file::{MeshArrays, ObjectSpec, SceneFile, ShapeSpec, WorldData, WorldFile};
+use cardray_host::scene_file::{
+    MeshArrays, ObjectSpec, SceneFile, ShapeSpec, WorldData, WorldFile,
+};
 
 /// The side of the pictures rendered, in pixels.
 pub const SIDE: u32 = 4;
