@@ -4,6 +4,9 @@
 //!   (`examples/scenes/minray.h`) at 512x512, depth 3, [`minray::Variant::Listing`], each
 //!   number format with its default [`minray::HitStrategy`] (`f64`: `Original`, `f32`: `Robust`).
 //! - `card_32/f64`: the same scene with the 1987 card's constants at 32x32.
+//! - `listing_512_rows/f64` and `/f32`: `listing_512` row by row through
+//!   [`minray::Renderer::render_row`], the path `cardray render` takes: camera rays in SIMD
+//!   packets with the core's feature `simd` (the same bytes; the checksums are compared).
 //!
 //! Every pixel is folded into a checksum that goes through [`black_box`], so the render
 //! cannot be optimised away; the only pixel memory is one 512-pixel row buffer.
@@ -50,6 +53,55 @@ fn render_checksum<R: Real>(scene: &minray::Scene<'_, R>, settings: &minray::Set
     checksum
 }
 
+/// [`render_checksum`] row by row through [`minray::Renderer::render_row`].
+fn rows_checksum<R: Real>(scene: &minray::Scene<'_, R>, settings: &minray::Settings) -> u64 {
+    let renderer = minray::Renderer::new(scene, settings).expect("the listing's scene renders");
+    let mut row = [Rgb8::default(); SIZE as usize];
+    let mut checksum = 0u64;
+    for y in 0..renderer.height() {
+        renderer
+            .render_row(y, &mut row)
+            .expect("a row the picture width long");
+        for p in &row[..renderer.width() as usize] {
+            let v = u64::from(p.r) | u64::from(p.g) << 8 | u64::from(p.b) << 16;
+            checksum = checksum.rotate_left(5) ^ v;
+        }
+    }
+    checksum
+}
+
+/// `listing_512_rows`: `listing_512` through the row path (packets of camera rays).
+fn listing_512_rows(c: &mut Criterion) {
+    let scene64 = minray::Scene::new(&SPHERES, Vec3::new(AMBIENT, AMBIENT, AMBIENT), AOV);
+    let settings64 = minray::Settings::square::<f64>(SIZE, DEPTH, minray::Variant::Listing);
+    let spheres32: [minray::Sphere<f32>; 5] =
+        SPHERES.each_ref().map(minray::Sphere::<f32>::from_f64);
+    let ambient32 = f32::from_f64(AMBIENT);
+    let scene32 = minray::Scene::new(&spheres32, Vec3::new(ambient32, ambient32, ambient32), AOV);
+    let settings32 = minray::Settings::square::<f32>(SIZE, DEPTH, minray::Variant::Listing);
+    assert_eq!(
+        rows_checksum(&scene64, &settings64),
+        render_checksum(&scene64, &settings64)
+    );
+    assert_eq!(
+        rows_checksum(&scene32, &settings32),
+        render_checksum(&scene32, &settings32)
+    );
+
+    let mut group = c.benchmark_group("listing_512_rows");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_secs(2))
+        .measurement_time(Duration::from_secs(10));
+    group.bench_function("f64", |b| {
+        b.iter(|| black_box(rows_checksum(black_box(&scene64), &settings64)));
+    });
+    group.bench_function("f32", |b| {
+        b.iter(|| black_box(rows_checksum(black_box(&scene32), &settings32)));
+    });
+    group.finish();
+}
+
 /// `listing_512`: the listing's picture in `f64` and in `f32`.
 fn listing_512(c: &mut Criterion) {
     let scene64 = minray::Scene::new(&SPHERES, Vec3::new(AMBIENT, AMBIENT, AMBIENT), AOV);
@@ -93,5 +145,5 @@ fn card_32(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, listing_512, card_32);
+criterion_group!(benches, listing_512, listing_512_rows, card_32);
 criterion_main!(benches);

@@ -64,11 +64,11 @@ impl Settings {
 /// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Renderer<'s, R> {
-    tracer: Tracer<'s, R>,
-    camera: Camera<R>,
+    pub(super) tracer: Tracer<'s, R>,
+    pub(super) camera: Camera<R>,
     width: u32,
     height: u32,
-    depth: u32,
+    pub(super) depth: u32,
 }
 
 impl<'s, R: Real> Renderer<'s, R> {
@@ -137,9 +137,22 @@ impl<'s, R: Real> Renderer<'s, R> {
         Rgb8::new(c.x.quantise(), c.y.quantise(), c.z.quantise())
     }
 
-    /// Fills `row` (at least the picture width long) with row `y`.
+    /// Fills `row` (at least the picture width long) with row `y`: the bytes of
+    /// [`Self::pixel`] for each pixel, computed in packets of neighbouring camera rays where
+    /// the format and the target have SIMD lanes (feature `simd`).
     pub fn render_row(&self, y: u32, row: &mut [Rgb8]) -> Result<(), SceneError> {
         let row = self.row_slice(row)?;
+        #[cfg(all(
+            feature = "simd",
+            any(
+                target_feature = "sse2",
+                target_feature = "neon",
+                target_feature = "simd128"
+            )
+        ))]
+        if super::packet::render_row(&self.tracer, &self.camera, self.depth, y, row) {
+            return Ok(());
+        }
         for (x, pixel) in (0..self.width).zip(row.iter_mut()) {
             *pixel = self.pixel(x, y);
         }
@@ -177,6 +190,18 @@ impl<R: Real> PixelRenderer for Renderer<'_, R> {
 
     fn pixel_and_samples(&self, x: u32, y: u32) -> (Rgb8, u32) {
         (self.pixel(x, y), 1)
+    }
+
+    fn render_row(&self, y: u32, row: &mut [Rgb8]) -> u64 {
+        let width = u64::from(self.width);
+        if Renderer::render_row(self, y, row).is_err() {
+            // A row shorter than the picture: what fits, pixel by pixel.
+            for (x, pixel) in (0..self.width).zip(row.iter_mut()) {
+                *pixel = self.pixel(x, y);
+            }
+            return width.min(row.len() as u64);
+        }
+        width
     }
 }
 

@@ -21,10 +21,10 @@ use crate::{Real, Vec3};
 /// Traces rays through a minray scene with one constant set and hit strategy.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Tracer<'s, R> {
-    spheres: &'s [Sphere<R>],
+    pub(super) spheres: &'s [Sphere<R>],
     ambient: Vec3<R>,
-    rules: RootRules<R>,
-    strategy: HitStrategy,
+    pub(super) rules: RootRules<R>,
+    pub(super) strategy: HitStrategy,
 }
 
 impl<'s, R: Real> Tracer<'s, R> {
@@ -91,6 +91,87 @@ impl<'s, R: Real> Tracer<'s, R> {
         !(after.iter().any(blocks_after) || before.iter().any(blocks_before))
     }
 
+    /// The light at `point` (already off the surface, normal `normal`): the ambient colour
+    /// plus `kl * (N.L)` times the colour of every light that `point` sees, lights last to
+    /// first. With feature `simd` the shadow rays of all lights are tested together
+    /// ([`super::packet::sees`]), and the sum is made in the same order.
+    #[inline]
+    fn light_at(&self, point: Vec3<R>, normal: Vec3<R>) -> Vec3<R> {
+        let mut light = self.ambient;
+        #[cfg(all(
+            feature = "simd",
+            any(
+                target_feature = "sse2",
+                target_feature = "neon",
+                target_feature = "simd128"
+            )
+        ))]
+        if super::packet::sees(
+            self,
+            point,
+            &[0; super::packet::LIGHTS],
+            &[Vec3::ZERO; super::packet::LIGHTS],
+            0,
+        )
+        .is_some()
+        {
+            use super::packet::LIGHTS;
+            let (mut targets, mut dirs, mut es, mut count) =
+                ([0; LIGHTS], [Vec3::ZERO; LIGHTS], [R::ZERO; LIGHTS], 0);
+            let flush = |targets: &[usize; LIGHTS],
+                         dirs: &[Vec3<R>; LIGHTS],
+                         es: &[R; LIGHTS],
+                         count: usize,
+                         light: &mut Vec3<R>| {
+                let seen = super::packet::sees(self, point, targets, dirs, count).unwrap_or(0);
+                for (i, (&l, &e)) in targets.iter().zip(es).enumerate().take(count) {
+                    if let Some(lamp) = self.spheres.get(l)
+                        && seen >> i & 1 == 1
+                    {
+                        *light = light.add_scaled(e, lamp.colour);
+                    }
+                }
+            };
+            for (l, lamp) in self.spheres.iter().enumerate().rev() {
+                if lamp.material.emission == R::ZERO {
+                    continue;
+                }
+                let towards = (lamp.centre - point).unit();
+                let e = lamp.material.emission * normal.dot(towards);
+                if !(e > R::ZERO) {
+                    continue;
+                }
+                if let (Some(t), Some(d), Some(k)) = (
+                    targets.get_mut(count),
+                    dirs.get_mut(count),
+                    es.get_mut(count),
+                ) {
+                    (*t, *d, *k) = (l, towards, e);
+                }
+                count += 1;
+                if count == LIGHTS {
+                    flush(&targets, &dirs, &es, count, &mut light);
+                    count = 0;
+                }
+            }
+            if count > 0 {
+                flush(&targets, &dirs, &es, count, &mut light);
+            }
+            return light;
+        }
+        for (l, lamp) in self.spheres.iter().enumerate().rev() {
+            if lamp.material.emission == R::ZERO {
+                continue;
+            }
+            let towards = (lamp.centre - point).unit();
+            let e = lamp.material.emission * normal.dot(towards);
+            if e > R::ZERO && self.sees(l, point, towards) {
+                light = light.add_scaled(e, lamp.colour);
+            }
+        }
+        light
+    }
+
     /// minray's `trace`: the colour seen along `origin + t * dir` with `level` bounces left
     /// (0 gives black, 1 primary rays only).
     ///
@@ -101,7 +182,21 @@ impl<'s, R: Real> Tracer<'s, R> {
         let Some(level) = level.checked_sub(1) else {
             return Vec3::ZERO;
         };
-        let Some((index, tmin)) = self.intersect(origin, dir) else {
+        let hit = self.intersect(origin, dir);
+        self.shade(level, origin, dir, hit)
+    }
+
+    /// The colour `trace(level + 1, origin, dir)` returns, given the ray's nearest hit
+    /// (`intersect`'s answer, found here or by a packet of rays: [`super::packet`]).
+    #[inline]
+    pub(crate) fn shade(
+        &self,
+        level: u32,
+        origin: Vec3<R>,
+        dir: Vec3<R>,
+        hit: Option<(usize, R)>,
+    ) -> Vec3<R> {
+        let Some((index, tmin)) = hit else {
             return self.ambient;
         };
         let Some(sphere) = self.spheres.get(index) else {
@@ -138,17 +233,7 @@ impl<'s, R: Real> Tracer<'s, R> {
         let inner = if m.diffuse == R::ZERO {
             glow
         } else {
-            let mut light = self.ambient;
-            for (l, lamp) in self.spheres.iter().enumerate().rev() {
-                if lamp.material.emission == R::ZERO {
-                    continue;
-                }
-                let towards = (lamp.centre - outside).unit();
-                let e = lamp.material.emission * normal.dot(towards);
-                if e > R::ZERO && self.sees(l, outside, towards) {
-                    light = light.add_scaled(e, lamp.colour);
-                }
-            }
+            let light = self.light_at(outside, normal);
             glow.add_scaled(m.diffuse, light.filtered_by(sphere.colour))
         };
         // With no level left, `trace` would return black for both secondary rays, and

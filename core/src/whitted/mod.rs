@@ -12,6 +12,16 @@ mod material;
 mod object;
 mod renderer;
 mod sampling;
+mod shadow_cache;
+#[cfg(all(
+    feature = "simd",
+    any(
+        target_feature = "sse2",
+        target_feature = "neon",
+        target_feature = "simd128"
+    )
+))]
+mod shadow_packet;
 mod tracer;
 mod world;
 

@@ -3,7 +3,8 @@
 use super::camera::CameraRays;
 use super::id_buffer::{FirstHit, Footprint, IdBuffer, IdRow, RowEntry};
 use super::object::Object;
-use super::sampling::{PixelRng, Sampling, colour_difference};
+use super::sampling::{Sampling, colour_difference};
+use super::shadow_cache::Pixel;
 use super::tracer::Tracer;
 use super::world::{Settings, World};
 use crate::error::{RenderError, SceneError};
@@ -21,7 +22,7 @@ trait CameraRay<'w, R: Real> {
         tracer: &Tracer<'w, R>,
         ray: &Ray<R>,
         depth: u32,
-        rng: &mut PixelRng,
+        px: &mut Pixel,
     ) -> Vec3<R>;
 }
 
@@ -35,9 +36,9 @@ impl<'w, R: Real> CameraRay<'w, R> for CastRays {
         tracer: &Tracer<'w, R>,
         ray: &Ray<R>,
         depth: u32,
-        rng: &mut PixelRng,
+        px: &mut Pixel,
     ) -> Vec3<R> {
-        tracer.trace(ray, depth, rng)
+        tracer.trace(ray, depth, px)
     }
 }
 
@@ -53,13 +54,13 @@ where
         tracer: &Tracer<'w, R>,
         ray: &Ray<R>,
         depth: u32,
-        rng: &mut PixelRng,
+        px: &mut Pixel,
     ) -> Vec3<R> {
         if depth == 0 {
             return Vec3::ZERO;
         }
         let found = (self.0)(ray);
-        tracer.shade(ray, found, depth, rng)
+        tracer.shade(ray, found, depth, px)
     }
 }
 
@@ -114,12 +115,12 @@ impl<'w, R: Real> Renderer<'w, R> {
         x: u32,
         y: u32,
         (sx, sy): (R, R),
-        rng: &mut PixelRng,
+        px: &mut Pixel,
         first: &mut impl CameraRay<'w, R>,
     ) -> Vec3<R> {
-        let (lx, ly) = (rng.next(), rng.next());
+        let (lx, ly) = (px.rng.next(), px.rng.next());
         let ray = self.camera.ray(x, y, sx, sy, lx, ly);
-        first.colour(&self.tracer, &ray, self.settings.depth, rng)
+        first.colour(&self.tracer, &ray, self.settings.depth, px)
     }
 
     /// The colour of pixel `(x, y)` before quantisation, and the camera rays it took.
@@ -239,10 +240,10 @@ impl<'w, R: Real> Renderer<'w, R> {
 
     /// The colour of pixel `(x, y)` and its camera rays, first hits found by `first`.
     fn radiance_by(&self, x: u32, y: u32, first: &mut impl CameraRay<'w, R>) -> (Vec3<R>, u32) {
-        let mut rng = PixelRng::new(self.settings.seed, x, y);
+        let mut px = Pixel::new(self.settings.seed, x, y);
         let half = R::from_f64(0.5);
         match self.settings.sampling {
-            Sampling::Centre => (self.sample(x, y, (half, half), &mut rng, first), 1),
+            Sampling::Centre => (self.sample(x, y, (half, half), &mut px, first), 1),
             Sampling::Regular { n } | Sampling::Jittered { n } => {
                 let jitter = matches!(self.settings.sampling, Sampling::Jittered { .. });
                 let inv = R::ONE / R::from_i32(n as i32);
@@ -250,13 +251,13 @@ impl<'w, R: Real> Renderer<'w, R> {
                 for j in 0..n {
                     for i in 0..n {
                         let (a, b) = if jitter {
-                            (rng.next(), rng.next())
+                            (px.rng.next(), px.rng.next())
                         } else {
                             (half, half)
                         };
                         let sx = (R::from_i32(i as i32) + a) * inv;
                         let sy = (R::from_i32(j as i32) + b) * inv;
-                        sum = sum + self.sample(x, y, (sx, sy), &mut rng, first);
+                        sum = sum + self.sample(x, y, (sx, sy), &mut px, first);
                     }
                 }
                 (sum * (inv * inv), n * n)
@@ -264,10 +265,10 @@ impl<'w, R: Real> Renderer<'w, R> {
             Sampling::Adaptive { max_depth, .. } => {
                 let (zero, one) = (R::ZERO, R::ONE);
                 let corners = [
-                    self.sample(x, y, (zero, zero), &mut rng, first),
-                    self.sample(x, y, (one, zero), &mut rng, first),
-                    self.sample(x, y, (zero, one), &mut rng, first),
-                    self.sample(x, y, (one, one), &mut rng, first),
+                    self.sample(x, y, (zero, zero), &mut px, first),
+                    self.sample(x, y, (one, zero), &mut px, first),
+                    self.sample(x, y, (zero, one), &mut px, first),
+                    self.sample(x, y, (one, one), &mut px, first),
                 ];
                 let mut count = 4;
                 let c = self.adaptive(
@@ -277,7 +278,7 @@ impl<'w, R: Real> Renderer<'w, R> {
                     one,
                     corners,
                     max_depth,
-                    &mut rng,
+                    &mut px,
                     &mut count,
                     first,
                 );
@@ -297,7 +298,7 @@ impl<'w, R: Real> Renderer<'w, R> {
         size: R,
         c: [Vec3<R>; 4],
         depth_left: u32,
-        rng: &mut PixelRng,
+        px: &mut Pixel,
         count: &mut u32,
         first: &mut impl CameraRay<'w, R>,
     ) -> Vec3<R> {
@@ -314,7 +315,7 @@ impl<'w, R: Real> Renderer<'w, R> {
         let (ox, oy) = origin;
         let mut at = |sx: R, sy: R| {
             *count += 1;
-            self.sample(x, y, (sx, sy), rng, first)
+            self.sample(x, y, (sx, sy), px, first)
         };
         // The five new points: edge midpoints and the centre.
         let top = at(ox + h, oy);
@@ -331,7 +332,7 @@ impl<'w, R: Real> Renderer<'w, R> {
         ];
         let mut sum = Vec3::ZERO;
         for (o, corners) in quads {
-            sum = sum + self.adaptive(x, y, o, h, corners, d, rng, count, first);
+            sum = sum + self.adaptive(x, y, o, h, corners, d, px, count, first);
         }
         sum * quarter
     }

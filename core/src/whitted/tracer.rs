@@ -16,11 +16,17 @@ use super::id_buffer::IdRow;
 use super::light::Light;
 use super::material::Material;
 use super::object::Object;
-use super::sampling::PixelRng;
+use super::shadow_cache::Pixel;
 use super::world::World;
+#[cfg(feature = "simd")]
+use crate::accel::BoundingKind;
 use crate::accel::{self, Accel, BoundingVolume, Structure};
+#[cfg(feature = "simd")]
+use crate::geom::Aabb;
 use crate::geom::{offset_point, reflect, refract};
 use crate::num::powi;
+#[cfg(feature = "simd")]
+use crate::shapes::Shape;
 use crate::shapes::SurfaceHit;
 use crate::{Ray, Real, Vec3};
 
@@ -36,7 +42,18 @@ pub(crate) struct Tracer<'w, R> {
     background: Vec3<R>,
     /// The largest `t` (infinity, or the format's largest value).
     far: R,
+    /// A padded box around each of the first [`CULLED`] objects whose own test costs more
+    /// than a box's (not planes, which are unbounded, nor boxes), tested first in linear
+    /// search: a ray that misses it misses the object ([`BoundingVolume::may_hit`]), so the
+    /// answer is the same. Boxes are padded by the scene's extent, as the acceleration
+    /// structures pad theirs ([`accel::padded`]).
+    #[cfg(feature = "simd")]
+    culls: [Option<BoundingVolume<R>>; CULLED],
 }
+
+/// How many objects [`Tracer`] keeps a culling box for (with feature `simd`).
+#[cfg(feature = "simd")]
+const CULLED: usize = 16;
 
 impl<'w, R: Real> Tracer<'w, R> {
     pub(crate) fn new(world: &World<'w, R>) -> Self {
@@ -49,7 +66,20 @@ impl<'w, R: Real> Tracer<'w, R> {
             ambient: world.ambient,
             background: world.background,
             far: R::from_f64(f64::INFINITY),
+            #[cfg(feature = "simd")]
+            culls: culls(world.objects),
         }
+    }
+
+    /// Whether linear search may skip object `i` for the ray with `0 < t < t_max`.
+    #[inline(always)]
+    fn culled(&self, i: usize, ray: &Ray<R>, t_max: R) -> bool {
+        #[cfg(feature = "simd")]
+        if let Some(Some(volume)) = self.culls.get(i) {
+            return !volume.may_hit(ray, R::ZERO, t_max);
+        }
+        let _ = (i, ray, t_max);
+        false
     }
 
     /// The nearest object on the ray with `0 < t`: linear search's answer (the lowest
@@ -70,8 +100,11 @@ impl<'w, R: Real> Tracer<'w, R> {
             // instructions on a microcontroller).
             let mut best: Option<(&'w Object<'w, R>, SurfaceHit<R>)> = None;
             let mut t_max = self.far;
-            for object in self.objects {
+            for (i, object) in self.objects.iter().enumerate() {
                 tally.test();
+                if self.culled(i, ray, t_max) {
+                    continue;
+                }
                 if let Some(hit) = object.intersect(ray, R::ZERO, t_max) {
                     t_max = hit.t;
                     best = Some((object, hit));
@@ -122,16 +155,43 @@ impl<'w, R: Real> Tracer<'w, R> {
     }
 
     /// Whether anything lies on the ray with `0 < t < t_max` (the cheap shadow test; the
-    /// first blocker ends it).
-    fn occluded(&self, ray: &Ray<R>, t_max: R) -> bool {
-        if self.searches_linearly() {
-            return self.objects.iter().any(|o| o.hits(ray, R::ZERO, t_max));
-        }
+    /// first blocker ends it). The last blocker of light `light` is tested first, and a new
+    /// one is remembered: the answer is the same in any order ([`super::shadow_cache`]).
+    fn occluded(&self, ray: &Ray<R>, t_max: R, light: usize, px: &mut Pixel) -> bool {
         let objects = self.objects;
-        accel::any(&self.accel, objects.len(), ray, t_max, |i| {
+        let blocks = |i: usize| {
             self.may_hit(i, ray, t_max)
+                && !(self.searches_linearly() && self.culled(i, ray, t_max))
                 && objects.get(i).is_some_and(|o| o.hits(ray, R::ZERO, t_max))
-        })
+        };
+        let last = px.shadows.get(light);
+        if let Some(i) = last
+            && blocks(i)
+        {
+            return true;
+        }
+        let mut blocker = None;
+        let found = if self.searches_linearly() {
+            (0..objects.len()).any(|i| {
+                let hit = Some(i) != last && blocks(i);
+                if hit {
+                    blocker = Some(i);
+                }
+                hit
+            })
+        } else {
+            accel::any(&self.accel, objects.len(), ray, t_max, |i| {
+                let hit = Some(i) != last && blocks(i);
+                if hit {
+                    blocker = Some(i);
+                }
+                hit
+            })
+        };
+        if let Some(i) = blocker {
+            px.shadows.set(light, i);
+        }
+        found
     }
 
     /// Whether every ray tests every object in order, with no bounding volume first: the
@@ -156,11 +216,11 @@ impl<'w, R: Real> Tracer<'w, R> {
     }
 
     /// The colour seen along `ray` with `depth` levels of rays left (0 gives black).
-    pub(crate) fn trace(&self, ray: &Ray<R>, depth: u32, rng: &mut PixelRng) -> Vec3<R> {
+    pub(crate) fn trace(&self, ray: &Ray<R>, depth: u32, px: &mut Pixel) -> Vec3<R> {
         if depth == 0 {
             return Vec3::ZERO;
         }
-        self.shade(ray, self.nearest(ray), depth, rng)
+        self.shade(ray, self.nearest(ray), depth, px)
     }
 
     /// The colour seen along `ray` (`depth >= 1` levels left) given its nearest hit.
@@ -170,7 +230,7 @@ impl<'w, R: Real> Tracer<'w, R> {
         ray: &Ray<R>,
         found: Option<(&'w Object<'w, R>, SurfaceHit<R>)>,
         depth: u32,
-        rng: &mut PixelRng,
+        px: &mut Pixel,
     ) -> Vec3<R> {
         let Some((object, hit)) = found else {
             return self.background;
@@ -190,13 +250,13 @@ impl<'w, R: Real> Tracer<'w, R> {
 
         let mut colour = self.ambient.filtered_by(m.colour) * m.ambient;
         if m.diffuse > R::ZERO || m.specular > R::ZERO {
-            for light in self.lights {
-                colour = colour + self.direct(light, above, n, d, m, rng);
+            for (index, light) in self.lights.iter().enumerate() {
+                colour = colour + self.direct(index, light, above, n, d, m, px);
             }
         }
         if depth > 1 && m.reflection > R::ZERO {
             let reflected = Ray::new(above, reflect(d, n));
-            colour = colour.add_scaled(m.reflection, self.trace(&reflected, depth - 1, rng));
+            colour = colour.add_scaled(m.reflection, self.trace(&reflected, depth - 1, px));
         }
         if depth > 1 && m.transmission > R::ZERO {
             let eta = if entering {
@@ -209,20 +269,23 @@ impl<'w, R: Real> Tracer<'w, R> {
                 // Total internal reflection: the light that cannot leave is reflected.
                 None => Ray::new(above, reflect(d, n)),
             };
-            colour = colour.add_scaled(m.transmission, self.trace(&bent, depth - 1, rng));
+            colour = colour.add_scaled(m.transmission, self.trace(&bent, depth - 1, px));
         }
         colour
     }
 
-    /// Light arriving from one light at `p` (already off the surface), Phong-weighted.
+    /// Light arriving from light number `index` at `p` (already off the surface),
+    /// Phong-weighted.
+    #[allow(clippy::too_many_arguments)]
     fn direct(
         &self,
+        index: usize,
         light: &Light<R>,
         p: Vec3<R>,
         n: Vec3<R>,
         d: Vec3<R>,
         m: &Material<R>,
-        rng: &mut PixelRng,
+        px: &mut Pixel,
     ) -> Vec3<R> {
         let phong = |l: Vec3<R>| -> Vec3<R> {
             let n_dot_l = n.dot(l);
@@ -236,8 +299,9 @@ impl<'w, R: Real> Tracer<'w, R> {
             (m.colour * (m.diffuse * n_dot_l))
                 .add_scaled(highlight, Vec3::new(R::ONE, R::ONE, R::ONE))
         };
-        // One visible sample toward `target` (a point) or along `l` to infinity.
-        let sample = |to: Vec3<R>, infinite: bool| -> Vec3<R> {
+        // The shadow ray toward `to` (a point) or along `to` to infinity: its direction and
+        // length, and whether the light is in front of the surface at all.
+        let towards = |to: Vec3<R>, infinite: bool| -> (Vec3<R>, R, bool) {
             let (l, dist) = if infinite {
                 (to, self.far)
             } else {
@@ -245,14 +309,18 @@ impl<'w, R: Real> Tracer<'w, R> {
                 let dist = v.length();
                 (v * (R::ONE / dist), dist)
             };
-            if !(n.dot(l) > R::ZERO) || self.occluded(&Ray::new(p, l), dist) {
+            (l, dist, n.dot(l) > R::ZERO)
+        };
+        // One visible sample's light, or zero.
+        let sample = |(l, dist, facing): (Vec3<R>, R, bool), px: &mut Pixel| -> Vec3<R> {
+            if !facing || self.occluded(&Ray::new(p, l), dist, index, px) {
                 return Vec3::ZERO;
             }
             phong(l)
         };
         let received = match *light {
-            Light::Point { position, .. } => sample(position, false),
-            Light::Directional { direction, .. } => sample((-direction).unit(), true),
+            Light::Point { position, .. } => sample(towards(position, false), px),
+            Light::Directional { direction, .. } => sample(towards((-direction).unit(), true), px),
             Light::Sphere {
                 centre,
                 radius,
@@ -268,11 +336,9 @@ impl<'w, R: Real> Tracer<'w, R> {
                 };
                 let u = w.cross(helper).unit();
                 let v = w.cross(u);
-                let mut sum = Vec3::ZERO;
-                stratified(samples, rng, |a, b| {
+                let sum = self.area(samples, p, index, px, &towards, &sample, &phong, |a, b| {
                     let (dx, dy) = concentric_disc(a, b);
-                    let q = centre.add_scaled(radius * dx, u).add_scaled(radius * dy, v);
-                    sum = sum + sample(q, false);
+                    centre.add_scaled(radius * dx, u).add_scaled(radius * dy, v)
                 });
                 sum * (R::ONE / R::from_i32((samples * samples) as i32))
             }
@@ -283,26 +349,191 @@ impl<'w, R: Real> Tracer<'w, R> {
                 samples,
                 ..
             } => {
-                let mut sum = Vec3::ZERO;
-                stratified(samples, rng, |a, b| {
-                    let q = corner.add_scaled(a, edge_u).add_scaled(b, edge_v);
-                    sum = sum + sample(q, false);
+                let sum = self.area(samples, p, index, px, &towards, &sample, &phong, |a, b| {
+                    corner.add_scaled(a, edge_u).add_scaled(b, edge_v)
                 });
                 sum * (R::ONE / R::from_i32((samples * samples) as i32))
             }
         };
         received.filtered_by(light.colour())
     }
+
+    /// The sum, in sample order, of the light `p` receives from the `n x n` jittered points
+    /// `at(a, b)` of area light number `light`: one sample at a time (`sample`), or, with
+    /// feature `simd`, [`PACKET`] shadow rays at a time ([`Self::occluded_packet`]) with
+    /// `towards` and `phong` making exactly what `sample` makes of each.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn area(
+        &self,
+        n: u32,
+        p: Vec3<R>,
+        light: usize,
+        px: &mut Pixel,
+        towards: &impl Fn(Vec3<R>, bool) -> (Vec3<R>, R, bool),
+        sample: &impl Fn((Vec3<R>, R, bool), &mut Pixel) -> Vec3<R>,
+        phong: &impl Fn(Vec3<R>) -> Vec3<R>,
+        at: impl Fn(R, R) -> Vec3<R>,
+    ) -> Vec3<R> {
+        let mut sum = Vec3::ZERO;
+        if !cfg!(feature = "simd") {
+            let _ = (light, phong);
+            stratified(n, px, |a, b, px| {
+                sum = sum + sample(towards(at(a, b), false), px);
+            });
+            return sum;
+        }
+        let _ = sample;
+        let mut dirs = [Vec3::ZERO; PACKET];
+        let mut dists = [R::ZERO; PACKET];
+        let mut facing = 0_u32;
+        let mut len = 0;
+        let flush = |dirs: &[Vec3<R>; PACKET],
+                     dists: &[R; PACKET],
+                     facing: u32,
+                     len: usize,
+                     sum: &mut Vec3<R>,
+                     px: &mut Pixel| {
+            let blocked = self.occluded_packet(p, dirs, dists, facing, light, px);
+            for (i, &l) in dirs.iter().enumerate().take(len) {
+                let lit = (facing & !blocked) >> i & 1 == 1;
+                *sum = *sum + if lit { phong(l) } else { Vec3::ZERO };
+            }
+        };
+        stratified(n, px, |a, b, px| {
+            let (l, dist, front) = towards(at(a, b), false);
+            if let (Some(d), Some(t)) = (dirs.get_mut(len), dists.get_mut(len)) {
+                (*d, *t) = (l, dist);
+            }
+            facing |= u32::from(front) << len;
+            len += 1;
+            if len == PACKET {
+                flush(&dirs, &dists, facing, len, &mut sum, px);
+                (facing, len) = (0, 0);
+            }
+        });
+        if len > 0 {
+            flush(&dirs, &dists, facing, len, &mut sum, px);
+        }
+        sum
+    }
+
+    /// [`Self::occluded`] for the rays `p + t dirs[i]`, `0 < t < dists[i]`, of the lanes set
+    /// in `open`, toward light number `light`: the blocked ones, as bits. Each object is
+    /// tested against all open rays at once ([`super::shadow_packet`] where it has lanes),
+    /// the light's last blocker first; a ray is closed by its first blocker.
+    fn occluded_packet(
+        &self,
+        p: Vec3<R>,
+        dirs: &[Vec3<R>; PACKET],
+        dists: &[R; PACKET],
+        open: u32,
+        light: usize,
+        px: &mut Pixel,
+    ) -> u32 {
+        let lanes = dirs.iter().zip(dists).enumerate();
+        if !self.searches_linearly() {
+            let mut blocked = 0;
+            for (i, (&l, &dist)) in lanes {
+                if open >> i & 1 == 1 && self.occluded(&Ray::new(p, l), dist, light, px) {
+                    blocked |= 1 << i;
+                }
+            }
+            return blocked;
+        }
+        let objects = self.objects;
+        let last = px.shadows.get(light);
+        let order = last
+            .into_iter()
+            .chain((0..objects.len()).filter(|&i| Some(i) != last));
+        let (mut open, mut blocked) = (open, 0_u32);
+        for i in order {
+            if open == 0 {
+                break;
+            }
+            let Some(object) = objects.get(i) else {
+                continue;
+            };
+            #[cfg(all(
+                feature = "simd",
+                any(
+                    target_feature = "sse2",
+                    target_feature = "neon",
+                    target_feature = "simd128"
+                )
+            ))]
+            let packet = super::shadow_packet::hits(object, p, dirs, dists, open);
+            #[cfg(not(all(
+                feature = "simd",
+                any(
+                    target_feature = "sse2",
+                    target_feature = "neon",
+                    target_feature = "simd128"
+                )
+            )))]
+            let packet = None;
+            let hit = packet.unwrap_or_else(|| {
+                // Ray by ray, each first against the object's culling box, if it has one.
+                let mut hit = 0;
+                for (lane, (&l, &dist)) in dirs.iter().zip(dists).enumerate() {
+                    let ray = Ray::new(p, l);
+                    if open >> lane & 1 == 1
+                        && !self.culled(i, &ray, dist)
+                        && object.hits(&ray, R::ZERO, dist)
+                    {
+                        hit |= 1 << lane;
+                    }
+                }
+                hit
+            });
+            if hit != 0 {
+                blocked |= hit;
+                open &= !hit;
+                px.shadows.set(light, i);
+            }
+        }
+        blocked
+    }
+}
+
+/// The most shadow rays of one light tested together.
+pub(super) const PACKET: usize = 8;
+
+/// The culling boxes of [`Tracer::culled`] for `objects`.
+#[cfg(feature = "simd")]
+fn culls<R: Real>(objects: &[Object<'_, R>]) -> [Option<BoundingVolume<R>>; CULLED] {
+    let mut culls = [None; CULLED];
+    let scene = objects
+        .iter()
+        .filter_map(Object::bounds)
+        .fold(None, |all: Option<Aabb<R>>, b| {
+            Some(all.map_or(b, |a| a.union(&b)))
+        });
+    let Some(scene) = scene else {
+        return culls;
+    };
+    for (cull, object) in culls.iter_mut().zip(objects) {
+        let cheap = match object.shape {
+            Shape::Plane(_) => true,
+            #[cfg(feature = "shape-box")]
+            Shape::AaBox(_) => true,
+            _ => false,
+        };
+        if !cheap && let Some(b) = object.bounds() {
+            *cull = Some(BoundingVolume::around_box(BoundingKind::Box, &b, &scene));
+        }
+    }
+    culls
 }
 
 /// Calls `f(a, b)` for `n x n` jittered points of the unit square.
-fn stratified<R: Real>(n: u32, rng: &mut PixelRng, mut f: impl FnMut(R, R)) {
+fn stratified<R: Real>(n: u32, px: &mut Pixel, mut f: impl FnMut(R, R, &mut Pixel)) {
     let inv = R::ONE / R::from_i32(n as i32);
     for j in 0..n {
         for i in 0..n {
-            let a = (R::from_i32(i as i32) + rng.next()) * inv;
-            let b = (R::from_i32(j as i32) + rng.next()) * inv;
-            f(a, b);
+            let a = (R::from_i32(i as i32) + px.rng.next()) * inv;
+            let b = (R::from_i32(j as i32) + px.rng.next()) * inv;
+            f(a, b, px);
         }
     }
 }
