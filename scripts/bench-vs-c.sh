@@ -11,6 +11,7 @@
 #   CARGO_TARGET_DIR=DIR  cargo's target directory               (default: <repo>/target)
 #   RUNS=N WARMUP=N       runs per command (default 10) and hyperfine warm-up runs (default 2)
 #   C_ONLY=1              skip the Rust build and commands (tests the C half alone)
+#   NO_BUILD=1            use the release binary as it is (no cargo build)
 #   NO_HYPERFINE=1        use the bash loop even if hyperfine is installed
 set -euo pipefail
 
@@ -52,7 +53,9 @@ echo "building C:    cc -O3 -march=native -ffp-contract=off -DSCENE=... -o $OUT/
 cc -O3 -march=native -ffp-contract=off -DSCENE="\"$SCENE\"" -o "$OUT/oracle-c" "$ORACLE_SRC" -lm \
     || die "cc failed to build $ORACLE_SRC"
 
-if [[ -z ${C_ONLY:-} ]]; then
+if [[ -z ${C_ONLY:-} && -n ${NO_BUILD:-} ]]; then
+    [[ -x $CARDRAY ]] || die "$CARDRAY is missing (build it, or leave NO_BUILD unset)"
+elif [[ -z ${C_ONLY:-} ]]; then
     command -v cargo >/dev/null || die "'cargo' is not on PATH"
     echo "building Rust: cargo build --release -p cardray-host (target dir $TARGET)" >&2
     (cd "$ROOT" && CARGO_TARGET_DIR=$TARGET cargo build --release -p cardray-host) \
@@ -126,6 +129,9 @@ fi
 
 # ---- timing -----------------------------------------------------------------------------
 MEDIANS=()
+# CPU time (user + system, mean): on a loaded machine the steadier figure for the
+# single-threaded C; cardray's spans its threads.
+CPUS=()
 if command -v hyperfine >/dev/null && [[ -z ${NO_HYPERFINE:-} ]]; then
     TOOL="hyperfine $(hyperfine --version | cut -d' ' -f2), --warmup $WARMUP --runs $RUNS, median"
     args=()
@@ -136,23 +142,28 @@ if command -v hyperfine >/dev/null && [[ -z ${NO_HYPERFINE:-} ]]; then
     # commas, so read the median from the end of each row.
     while IFS= read -r line; do
         MEDIANS+=("$(awk -F, '{ printf "%.1f", $(NF-4) * 1000 }' <<<"$line")")
+        CPUS+=("$(awk -F, '{ printf "%.1f", ($(NF-3) + $(NF-2)) * 1000 }' <<<"$line")")
     done < <(tail -n +2 "$TMP/hf.csv")
 else
     TOOL="bash loop, $RUNS runs, median of date +%s%N deltas"
     for i in "${!CMDS[@]}"; do
         echo "timing: ${NAMES[$i]}" >&2
         times=()
+        : >"$TMP/cpu"
+        TIMEFORMAT='%U %S'
         for ((r = 0; r < RUNS; r++)); do
             t0=$(date +%s%N)
-            bash -c "${CMDS[$i]}" || die "'${CMDS[$i]}' failed"
+            { time bash -c "${CMDS[$i]}"; } 2>>"$TMP/cpu" || die "'${CMDS[$i]}' failed"
             t1=$(date +%s%N)
             times+=($(((t1 - t0) / 1000)))
         done
+        CPUS+=("$(awk '{ s += $1 + $2 } END { printf "%.1f", s / NR * 1000 }' "$TMP/cpu")")
         MEDIANS+=("$(printf '%s\n' "${times[@]}" | sort -n | awk '{ a[NR] = $1 }
             END { m = (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2;
                   printf "%.1f", m / 1000 }')")
     done
 fi
+speedup() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
 [[ ${#MEDIANS[@]} -eq ${#CMDS[@]} ]] || die "timing produced ${#MEDIANS[@]} medians for ${#CMDS[@]} commands"
 
 # ---- report -----------------------------------------------------------------------------
@@ -167,11 +178,11 @@ CPU=$(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | cut -d: -f2- | sed 's/^ 
     echo "- scene: examples/scenes/minray.h (512x512, depth 3, listing constants)"
     echo "- timing: $TOOL"
     echo
-    echo "| command | median ms | ratio vs C |"
-    echo "|---|---:|---:|"
+    echo "| command | median ms | ratio vs C | C (-ffp-contract=off) / this, wall | CPU ms (user + sys) | C (-ffp-contract=off) / this, CPU |"
+    echo "|---|---:|---:|---:|---:|---:|"
     for i in "${!NAMES[@]}"; do
         ratio=$(awk -v a="${MEDIANS[$i]}" -v c="${MEDIANS[0]}" 'BEGIN { printf "%.2f", a / c }')
-        echo "| ${NAMES[$i]} | ${MEDIANS[$i]} | $ratio |"
+        echo "| ${NAMES[$i]} | ${MEDIANS[$i]} | $ratio | $(speedup "${MEDIANS[1]}" "${MEDIANS[$i]}") | ${CPUS[$i]} | $(speedup "${CPUS[1]}" "${CPUS[$i]}") |"
     done
     echo
     echo "pictures identical: $IDENT (cardray f64 vs C built with -ffp-contract=off)"
@@ -182,11 +193,13 @@ CPU=$(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | cut -d: -f2- | sed 's/^ 
 # The terminal table: the markdown table without its pipes.
 sed -n '1,/^| command/{/^| command/!p}' "$REPORT"
 {
-    printf '%-46s %10s %10s\n' "command" "median ms" "ratio vs C"
+    printf '%-46s %10s %10s %8s %10s %8s\n' "command" "median ms" "ratio vs C" "x wall" "CPU ms" "x CPU"
     for i in "${!NAMES[@]}"; do
         ratio=$(awk -v a="${MEDIANS[$i]}" -v c="${MEDIANS[0]}" 'BEGIN { printf "%.2f", a / c }')
-        printf '%-46s %10s %10s\n' "${NAMES[$i]}" "${MEDIANS[$i]}" "$ratio"
+        printf '%-46s %10s %10s %8s %10s %8s\n' "${NAMES[$i]}" "${MEDIANS[$i]}" "$ratio" \
+            "$(speedup "${MEDIANS[1]}" "${MEDIANS[$i]}")" "${CPUS[$i]}" "$(speedup "${CPUS[1]}" "${CPUS[$i]}")"
     done
+    echo "(x: the time of C minray built with -ffp-contract=off over this one's)"
 }
 echo
 echo "pictures identical: $IDENT (cardray f64 vs C built with -ffp-contract=off)"
