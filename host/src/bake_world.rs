@@ -1,23 +1,27 @@
 //! `cardray bake` for lecture scenes (`model = "phong"`): the [`cardray::whitted::World`] as
-//! statics `MATERIALS`, `LIGHTS`, one `VERTICES_i` per polygon, `OBJECTS` (transforms as
-//! [`cardray::geom::Transform::from_parts`]) and `WORLD`, with the [`whitted::Settings`].
+//! statics `MATERIALS`, `LIGHTS`, one `VERTICES_i` per polygon, one `MESH_i` per mesh (its
+//! positions, normals and triangles, and the nodes of the structure built over them, all in
+//! flash), `OBJECTS` (transforms as [`cardray::geom::Transform::from_parts`]) and `WORLD`,
+//! with the [`whitted::Settings`].
 //! The scene is converted with [`WorldFile::data`], exactly as `cardray render` converts it
 //! (transforms inverted in `f64`, then every number rounded once to the format), and
 //! checked with [`whitted::Renderer::new`].
 
 use std::fmt::Write as _;
 
+use cardray::accel::{self, AccelKind};
 use cardray::shapes::{Extent, FillRule};
 use cardray::{MAX_DEPTH, Vec3, geom, whitted};
 
 use super::{
-    BakeChoices, BakeJob, Head, Tail, vec_literal, write_head, write_static_array, write_tail,
+    ALLOW_FLOAT_LITERALS, BakeChoices, BakeJob, Head, Tail, vec_literal, write_head,
+    write_static_array, write_tail,
 };
-use crate::accel::Choice;
+use crate::accel::{Built, Choice};
 use crate::formats::{Format, HostReal, Maths, with_format};
 use crate::scene_file::{
-    DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, ObjectSpec, SceneFileError, ShapeSpec,
-    WorldFile,
+    DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, MeshArrays, ObjectSpec, SceneFileError,
+    ShapeSpec, WorldFile,
 };
 
 /// Where a pixel's camera rays go (`--sampling`, `CARDRAY_SAMPLING`); the numbers come from
@@ -162,6 +166,16 @@ fn sampling_words(s: whitted::Sampling) -> String {
 /// [`whitted::Renderer::new`] checks it (a scene beyond a fixed-point format's range, say, is
 /// refused with the object's line), so a baked file always renders.
 pub fn bake_world(file: &WorldFile, options: &WorldBakeOptions) -> Result<String, SceneFileError> {
+    bake_world_with_accel(file, options, file.accel)
+}
+
+/// [`bake_world`] with the structure each mesh is baked with chosen (`--accel`; the scene's
+/// `[render] accel` otherwise): linear search or a BVH, the one structure a bake writes.
+pub fn bake_world_with_accel(
+    file: &WorldFile,
+    options: &WorldBakeOptions,
+    accel: Choice,
+) -> Result<String, SceneFileError> {
     if options.settings.depth > MAX_DEPTH {
         // whitted::Renderer::new refuses it too; this names the limit before any conversion.
         return Err(file.locate(&cardray::SceneError::DepthTooLarge {
@@ -169,23 +183,34 @@ pub fn bake_world(file: &WorldFile, options: &WorldBakeOptions) -> Result<String
             max: MAX_DEPTH,
         }));
     }
-    if let Some(i) = file
-        .objects
-        .iter()
-        .position(|o| matches!(o.shape, ShapeSpec::Mesh { .. }))
-    {
-        return Err(SceneFileError {
-            path: file.path.clone(),
-            line: file.object_line(i),
-            message: format!(
-                "object {} (mesh): meshes cannot be baked yet (render the scene with \
-                 `cardray render`, or use triangles)",
-                i + 1
-            ),
-        });
+    for (i, object) in file.objects.iter().enumerate() {
+        let ShapeSpec::Mesh { mesh } = object.shape else {
+            continue;
+        };
+        let triangles = file.meshes.get(mesh).map_or(0, |m| m.triangles.len());
+        let kind = accel.resolve(triangles);
+        if !BAKED_STRUCTURES.contains(&kind) {
+            return Err(SceneFileError {
+                path: file.path.clone(),
+                line: file.object_line(i),
+                message: format!(
+                    "object {} (mesh): a mesh bakes with the bvh structure or none, not {} \
+                     (choose one with --accel)",
+                    i + 1,
+                    kind.name()
+                ),
+            });
+        }
     }
-    with_format(options.real, options.math, BakeJob::World(file, options))
+    with_format(
+        options.real,
+        options.math,
+        BakeJob::World(file, options, accel),
+    )
 }
+
+/// The structures a mesh can be baked with.
+const BAKED_STRUCTURES: [AccelKind; 2] = [AccelKind::None, AccelKind::Bvh];
 
 /// Checking a scene needs no structure.
 const LINEAR: Choice = Choice::Kind(cardray::accel::AccelKind::None);
@@ -194,6 +219,7 @@ const LINEAR: Choice = Choice::Kind(cardray::accel::AccelKind::None);
 pub(super) fn world_as<R: HostReal>(
     file: &WorldFile,
     options: &WorldBakeOptions,
+    accel: Choice,
 ) -> Result<String, SceneFileError> {
     let data = file.data::<R>();
     let settings = options.settings;
@@ -282,6 +308,10 @@ pub(super) fn world_as<R: HostReal>(
             &vertices,
         );
     }
+    let mut mesh_structures = Vec::new();
+    for (i, mesh) in data.meshes.iter().enumerate() {
+        mesh_structures.push(write_mesh(&mut s, i, mesh, accel));
+    }
     let objects: Vec<String> = data.objects.iter().map(object_literal).collect();
     write_static_array(
         &mut s,
@@ -328,10 +358,129 @@ pub(super) fn world_as<R: HostReal>(
                 ("seed", settings.seed.to_string()),
                 ("objects", data.objects.len().to_string()),
                 ("lights", data.lights.len().to_string()),
+                ("mesh_structures", mesh_structures.join(", ")),
             ],
         },
     );
     Ok(s)
+}
+
+/// Writes mesh `i`'s arrays, the structure `accel` resolves to over its triangles (built as
+/// `cardray render` builds it) and `MESH_i`, which borrows them all; the structure's words
+/// (`bvh, 1,933 nodes`) for the report.
+fn write_mesh<R: HostReal>(
+    s: &mut String,
+    i: usize,
+    mesh: &MeshArrays<R>,
+    accel: Choice,
+) -> String {
+    let core_mesh = mesh.mesh();
+    let mut boxes = vec![None; mesh.triangles.len()];
+    core_mesh.triangle_boxes(&mut boxes);
+    let kind = accel.resolve(boxes.iter().flatten().count());
+    // `bake_world` refused the other kinds; a build that fails is linear search, as for
+    // `cardray render`.
+    let built = Built::build(kind, &boxes).unwrap_or_else(|_| Built::none());
+    let vectors = |v: &[Vec3<R>]| v.iter().map(|&v| vec_literal(v)).collect::<Vec<_>>();
+    write_static_array(
+        s,
+        &format!("Mesh {i}: its vertices."),
+        &format!("MESH_{i}_POSITIONS"),
+        "cardray::Vec3<BakedReal>",
+        &vectors(&mesh.positions),
+    );
+    write_static_array(
+        s,
+        &format!("Mesh {i}: one normal per vertex (none: flat shading)."),
+        &format!("MESH_{i}_NORMALS"),
+        "cardray::Vec3<BakedReal>",
+        &vectors(&mesh.normals),
+    );
+    let triangles: Vec<String> = mesh
+        .triangles
+        .iter()
+        .map(|[a, b, c]| format!("[{a}, {b}, {c}]"))
+        .collect();
+    write_static_array(
+        s,
+        &format!("Mesh {i}: three vertex indices per triangle."),
+        &format!("MESH_{i}_TRIANGLES"),
+        "[u32; 3]",
+        &triangles,
+    );
+    let accel_core = built.accel();
+    let indices = |v: &[u32]| v.iter().map(u32::to_string).collect::<Vec<_>>();
+    write_static_array(
+        s,
+        &format!("Mesh {i}: the triangles without a box, tested by every ray."),
+        &format!("MESH_{i}_UNBOUNDED"),
+        "u32",
+        &indices(accel_core.unbounded),
+    );
+    let (structure, words) = match accel_core.structure {
+        accel::Structure::Bvh(bvh) => {
+            let nodes: Vec<String> = bvh
+                .nodes
+                .iter()
+                .map(|n| {
+                    format!(
+                        "cardray::accel::BvhNode::new({}, {}, {})",
+                        aabb_literal(&n.bounds),
+                        n.first,
+                        n.count
+                    )
+                })
+                .collect();
+            write_static_array(
+                s,
+                &format!("Mesh {i}: the BVH's nodes, the root first."),
+                &format!("MESH_{i}_BVH_NODES"),
+                "cardray::accel::BvhNode<BakedReal>",
+                &nodes,
+            );
+            write_static_array(
+                s,
+                &format!("Mesh {i}: the BVH's triangle indices, each leaf a run of them."),
+                &format!("MESH_{i}_BVH_INDICES"),
+                "u32",
+                &indices(bvh.indices),
+            );
+            (
+                format!(
+                    "cardray::accel::Structure::Bvh(cardray::accel::Bvh::new(\
+                     &MESH_{i}_BVH_NODES, &MESH_{i}_BVH_INDICES))"
+                ),
+                format!("bvh, {} nodes", bvh.nodes.len()),
+            )
+        }
+        _ => (
+            "cardray::accel::Structure::None".to_owned(),
+            "none".to_owned(),
+        ),
+    };
+    let _ = writeln!(
+        s,
+        "/// Mesh {i}: {} triangles and their structure ({words}).",
+        mesh.triangles.len()
+    );
+    let _ = writeln!(s, "{ALLOW_FLOAT_LITERALS}");
+    let _ = writeln!(
+        s,
+        "pub static MESH_{i}: cardray::shapes::Mesh<'static, BakedReal> = \
+         cardray::shapes::Mesh::from_parts(\n    &MESH_{i}_POSITIONS,\n    &MESH_{i}_NORMALS,\n    \
+         &MESH_{i}_TRIANGLES,\n    cardray::accel::Accel::new({structure}, &MESH_{i}_UNBOUNDED),\n    \
+         {},\n);",
+        aabb_literal(&core_mesh.bounds)
+    );
+    format!("mesh {i}: {words}")
+}
+
+fn aabb_literal<R: HostReal>(b: &geom::Aabb<R>) -> String {
+    format!(
+        "cardray::geom::Aabb::new({}, {})",
+        vec_literal(b.min),
+        vec_literal(b.max)
+    )
 }
 
 fn material_literal<R: HostReal>(m: &whitted::Material<R>) -> String {
@@ -457,8 +606,7 @@ fn shape_literal<R: HostReal>(shape: &ShapeSpec<R>) -> String {
                 three(vertices)
             )
         }
-        // `bake_world` refuses meshes before it gets here.
-        ShapeSpec::Mesh { .. } => "compile_error!(\"meshes cannot be baked yet\")".to_owned(),
+        ShapeSpec::Mesh { mesh } => format!("{p}::Shape::Mesh(&MESH_{mesh})"),
         ShapeSpec::Polygon { vertices, rule } => {
             let rule = match rule {
                 FillRule::Convex => "Convex",
