@@ -101,6 +101,16 @@ measure "$m4.card" VARIANT=card "$m4"
 measure "$m4.card1" VARIANT=card DEPTH=1 "$m4"
 measure "$m4.listing1" DEPTH=1 "$m4"
 measure "$m4.panic-never" FEATURES=panic-never "$m4"
+# The fifth board: the Cortex-M7 (mps2-an500), double precision in hardware.
+m7=(BOARD=mps2-an500 "$m4")
+measure m7.f32 "${m7[@]}"
+measure m7.f64 REAL=f64 "${m7[@]}"
+measure m7.f64libm REAL=f64 FEATURES=libm-sqrt "${m7[@]}"
+measure m7.card64 REAL=f64 VARIANT=card "${m7[@]}"
+# A mesh in flash: the bunny and its BVH, and the same mesh searched linearly.
+bunny_size=${BUNNY_SIZE:-64}
+measure "$m4.bunny" "$m4" "$bunny_size" bunny
+measure "$m4.bunnynone" ACCEL=none TIMEOUT=3000 "$m4" "$bunny_size" bunny
 
 scanline=$((3 * size))
 {
@@ -188,6 +198,33 @@ scanline=$((3 * size))
     k=$t.f64
     echo "| \`$t\` |$(cells "$k" ipp flash stack)"
   done
+  echo
+  echo "## The Cortex-M7 (\`BOARD=mps2-an500\`, FPv5-D16: double precision in hardware)"
+  echo
+  echo "\`thumbv7em-none-eabihf\` built with \`-C target-cpu=cortex-m7\` and run on QEMU's"
+  echo "\`mps2-an500\`. In \`f64\` (the \`original\` hit strategy) the picture is the original C"
+  echo "program's bytes: \`cardray render --real f64\`'s, which the golden tests compare with"
+  echo "../shared/reference's program."
+  echo
+  echo "| minray, ${size}², depth 3 | instructions/pixel | flash | RAM (data+bss) | stack |"
+  echo "|---|---:|---:|---:|---:|"
+  echo "| \`f32\` (listing, VSQRT.F32) |$(cells m7.f32 ipp flash ram stack)"
+  echo "| \`f64\` (listing, VSQRT.F64: core feature \`vsqrt-f64\`) |$(cells m7.f64 ipp flash ram stack)"
+  echo "| \`f64\` (listing, libm's \`sqrt\`: \`FEATURES=libm-sqrt\`) |$(cells m7.f64libm ipp flash ram stack)"
+  echo "| \`f64\` (card, VSQRT.F64) |$(cells m7.card64 ipp flash ram stack)"
+  echo "| \`f64\` on the M4F (soft double), for comparison |$(cells "$m4.f64" ipp flash ram stack)"
+  echo
+  echo "## A mesh in flash: the bunny (\`examples/scenes/bunny.toml\`, ${bunny_size}², Cortex-M4F, f32)"
+  echo
+  echo "The Stanford bunny's 3,674 triangles (positions, normals, indices) and the BVH the host"
+  echo "builds over them, baked as statics the core's \`Mesh\` and \`Accel\` borrow, on a plane,"
+  echo "lit by a point light and a two-sample sphere light. Both pictures equal \`cardray render"
+  echo "--real f32\`'s (with \`--accel none\` for the second)."
+  echo
+  echo "| mesh structure | instructions/pixel | flash | RAM (data+bss) | stack |"
+  echo "|---|---:|---:|---:|---:|"
+  echo "| BVH (${fig[$m4.bunny.mesh_structures]#mesh 0: bvh, }) |$(cells "$m4.bunny" ipp flash ram stack)"
+  echo "| none (\`ACCEL=none\`: every ray tests every triangle) |$(cells "$m4.bunnynone" ipp flash ram stack)"
   echo
   echo "## Number formats and maths (minray, ${size}², depth 3)"
   echo

@@ -11,10 +11,11 @@ use std::env;
 use std::path::{Path, PathBuf};
 
 use cardray::minray;
-use cardray_host::bake::{BakeChoices, BakeMath, BakeReal, SamplingChoice, bake_scene};
+use cardray_host::accel::Choice;
+use cardray_host::bake::{BakeChoices, BakeMath, BakeReal, SamplingChoice, bake_scene_with_accel};
 use cardray_host::scene_file::AnyScene;
 
-/// The QEMU board each target runs on, and its memory map in `memory/`.
+/// The QEMU board each target runs on by default, and its memory map in `memory/`.
 fn board(target: &str) -> Option<&'static str> {
     match target {
         "thumbv6m-none-eabi" => Some("microbit"),
@@ -22,6 +23,15 @@ fn board(target: &str) -> Option<&'static str> {
         "thumbv7em-none-eabihf" => Some("mps2-an386"),
         "riscv32imac-unknown-none-elf" => Some("virt"),
         _ => None,
+    }
+}
+
+/// The other boards a target can run on (`CARDRAY_BOARD`): the Cortex-M7 of the MPS2-AN500,
+/// built for with `-C target-cpu=cortex-m7` (FPv5-D16, double precision in hardware).
+fn other_boards(target: &str) -> &'static [&'static str] {
+    match target {
+        "thumbv7em-none-eabihf" => &["mps2-an500"],
+        _ => &[],
     }
 }
 
@@ -54,12 +64,39 @@ fn run() -> Result<(), String> {
     println!("cargo:rerun-if-changed=build.rs");
 
     // The memory map, and the runtime crate's linker script.
-    let board = board(&target).ok_or_else(|| {
+    let default_board = board(&target).ok_or_else(|| {
         format!(
             "no board for target {target}: build with --target thumbv6m-none-eabi, \
              thumbv7m-none-eabi, thumbv7em-none-eabihf or riscv32imac-unknown-none-elf"
         )
     })?;
+    let board = match var("CARDRAY_BOARD") {
+        None => default_board,
+        Some(b) if b == default_board => default_board,
+        Some(b) => other_boards(&target)
+            .iter()
+            .copied()
+            .find(|o| *o == b)
+            .ok_or_else(|| {
+                let mut known = vec![default_board];
+                known.extend(other_boards(&target));
+                format!("CARDRAY_BOARD={b}: {target} runs on {}", known.join(" or "))
+            })?,
+    };
+    if board == "mps2-an500" {
+        // The M7's double-precision FPU is used only when the compiler is told it is there.
+        let flags = env::var("CARGO_ENCODED_RUSTFLAGS").unwrap_or_default();
+        if !flags
+            .split('\x1f')
+            .any(|f| f.ends_with("target-cpu=cortex-m7"))
+        {
+            return Err(
+                "CARDRAY_BOARD=mps2-an500 needs RUSTFLAGS=\"-C target-cpu=cortex-m7\" \
+                        (FPv5-D16, double precision in hardware), as qemu.sh passes it"
+                    .to_owned(),
+            );
+        }
+    }
     let memory = manifest.join("memory").join(format!("{board}.x"));
     std::fs::copy(&memory, out.join("memory.x"))
         .map_err(|e| format!("{}: {e}", memory.display()))?;
@@ -75,7 +112,7 @@ fn run() -> Result<(), String> {
     println!("cargo:rustc-link-arg-bins=-Tlink.x");
     println!("cargo:rustc-env=CARDRAY_BOARD={board}");
     println!(
-        "cargo::rustc-check-cfg=cfg(board, values(\"microbit\", \"lm3s6965evb\", \"mps2-an386\", \"virt\"))"
+        "cargo::rustc-check-cfg=cfg(board, values(\"microbit\", \"lm3s6965evb\", \"mps2-an386\", \"mps2-an500\", \"virt\"))"
     );
     println!("cargo:rustc-cfg=board=\"{board}\"");
     println!("cargo:rustc-env=CARDRAY_TARGET={target}");
@@ -119,9 +156,27 @@ fn run() -> Result<(), String> {
         samples: parsed("CARDRAY_SAMPLES")?,
         seed: parsed("CARDRAY_SEED")?,
     };
+    let accel = match var("CARDRAY_ACCEL") {
+        None => None,
+        Some(name) => Some(Choice::from_name(&name).ok_or_else(|| {
+            format!(
+                "CARDRAY_ACCEL={name}: known are {}",
+                Choice::NAMES.join(", ")
+            )
+        })?),
+    };
     let file = cardray_host::scene_file::load_any(&scene_path).map_err(|e| e.to_string())?;
     check_shapes(&file, &scene_path)?;
-    let source = bake_scene(&file, &choices)?;
+    let source = bake_scene_with_accel(&file, &choices, accel)?;
+    if source.contains("cardray::accel::Structure::Bvh(")
+        && env::var_os("CARGO_FEATURE_ACCEL_BVH").is_none()
+    {
+        return Err(format!(
+            "{} bakes a mesh with a BVH: build with --features accel-bvh (or \
+             CARDRAY_ACCEL=none for linear search)",
+            scene_path.display()
+        ));
+    }
     std::fs::write(out.join("scene.rs"), source).map_err(|e| e.to_string())?;
     let name = scene_path
         .file_name()

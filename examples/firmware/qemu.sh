@@ -6,20 +6,25 @@
 #   examples/firmware/qemu.sh TARGET SCENE [SIZE]
 #
 # TARGET  thumbv6m-none-eabi (microbit), thumbv7m-none-eabi (lm3s6965evb),
-#         thumbv7em-none-eabihf (mps2-an386) or riscv32imac-unknown-none-elf (virt)
+#         thumbv7em-none-eabihf (mps2-an386, or mps2-an500 with BOARD) or
+#         riscv32imac-unknown-none-elf (virt)
 # SCENE   a name in examples/scenes (`minray` finds minray.h, else minray.toml) or a path
 # SIZE    picture side in pixels (default 128)
 #
 # SCENE may be a minray scene (.h, or .toml without model) or a lecture scene (model = "phong").
 #
-# Environment: REAL (number format: f32, the default, f64, q16.16 or q32.32), MATH (exact, the
+# Environment: BOARD (thumbv7em-none-eabihf only: mps2-an386, the Cortex-M4F and the
+# default, or mps2-an500, the Cortex-M7, built with -C target-cpu=cortex-m7 so f64 runs on
+# its double-precision FPU; the picture goes to target/firmware/TARGET-mps2-an500/), REAL (number format: f32, the default, f64, q16.16 or q32.32), MATH (exact, the
 # default, or fast: cardray::Fast<T>, which turns on the firmware's fast-math feature),
 # HEIGHT (picture height; SIZE is then the width), DEPTH (default: the scene's), VARIANT
 # (minray scenes: card or listing; default: the scene's, else listing), SAMPLING, SAMPLES
 # and SEED (lecture scenes: centre, regular, jittered or adaptive; rays per axis; random
 # seed; default: the scene's), FEATURES (more cargo features of the firmware: panic-never,
 # libm-sqrt), ALL_SHAPES=1 (compile in every primitive, not only the scene's), PROFILE (release, the default, for speed, or small, opt-level s),
-# TIMEOUT (seconds for the QEMU run, default 600), QUIET=1 (no build output), HOST_PROFILE
+# ACCEL (lecture scenes with a mesh: the structure baked over its triangles, bvh or none;
+# default: the scene's [render] accel, auto, which is the BVH for a mesh of 8 triangles or
+# more), TIMEOUT (seconds for the QEMU run, default 600), QUIET=1 (no build output), HOST_PROFILE
 # (cargo profile of the host `cardray` it compares with; default dev, which `cargo test`
 # has already built: floating-point results do not depend on the optimisation level).
 # Exit status: 0 when the picture equals the host's byte for byte, 1 when it differs or a
@@ -34,6 +39,7 @@ usage() {
 target=$1 scene=$2 size=${3:-128}
 real=${REAL:-f32} math=${MATH:-exact} depth=${DEPTH:-} variant=${VARIANT:-} features=${FEATURES:-}
 sampling=${SAMPLING:-} samples=${SAMPLES:-} seed=${SEED:-} height=${HEIGHT:-}
+accel=${ACCEL:-}
 timeout_s=${TIMEOUT:-600} profile=${PROFILE:-release}
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -53,6 +59,22 @@ case $math in
   fast) features=${features:+$features,}fast-math ;;
   *) echo "qemu.sh: MATH must be exact or fast" >&2; exit 2 ;;
 esac
+board=${BOARD:-}
+case $target:$board in
+  *: | thumbv7em-none-eabihf:mps2-an386) ;;
+  thumbv7em-none-eabihf:mps2-an500)
+    # The M7's FPv5-D16 (double precision) is used only when the compiler is told the CPU.
+    export CARGO_TARGET_THUMBV7EM_NONE_EABIHF_RUSTFLAGS="-C target-cpu=cortex-m7"
+    # ... and its VSQRT.F64 (FEATURES=libm-sqrt keeps libm's square roots, for comparison).
+    features=${features:+$features,}vsqrt-f64
+    export CARGO_TARGET_THUMBV7EM_NONE_EABIHF_RUNNER="qemu-system-arm -machine mps2-an500 \
+-display none -monitor none -serial null -icount shift=0 \
+-semihosting-config enable=on,target=native -kernel"
+    ;;
+  *) echo "qemu.sh: BOARD=$board: $target runs on its default board only (BOARD=mps2-an500 \
+needs thumbv7em-none-eabihf)" >&2; exit 2 ;;
+esac
+export CARDRAY_BOARD=$board
 [[ $size =~ ^[1-9][0-9]*$ ]] || { echo "qemu.sh: SIZE must be a positive number" >&2; exit 2; }
 [[ -z $height || $height =~ ^[1-9][0-9]*$ ]] ||
   { echo "qemu.sh: HEIGHT must be a positive number" >&2; exit 2; }
@@ -70,7 +92,7 @@ else
 fi
 name=$(basename "${scene_path%.*}")
 
-out_dir=$root/target/firmware/$target
+out_dir=$root/target/firmware/$target${board:+-$board}
 mkdir -p "$out_dir"
 # One run at a time: runs share the firmware's build directory (the scene is baked by the
 # build script from the environment) and the output files.
@@ -92,6 +114,10 @@ if [[ -n ${ALL_SHAPES:-} ]]; then
 else
   shapes=$(cd "$root" && cargo run --quiet "${host_profile[@]}" -p cardray-host -- \
     analyze --features-only "$scene_path")
+  # A baked mesh carries its structure: the BVH unless ACCEL=none.
+  if [[ ,$shapes, == *,shape-mesh,* && ${accel:-auto} != none ]]; then
+    shapes+=,accel-bvh
+  fi
   features=$shapes${shapes:+${features:+,}}$features
   feature_args=(--no-default-features)
   shapes=${shapes:-none}
@@ -101,6 +127,7 @@ fi
 export CARDRAY_SCENE=$scene_path CARDRAY_SIZE=$size CARDRAY_HEIGHT=$height
 export CARDRAY_REAL=$real CARDRAY_MATH=$math
 export CARDRAY_DEPTH=$depth CARDRAY_VARIANT=$variant
+export CARDRAY_ACCEL=$accel
 export CARDRAY_SAMPLING=$sampling CARDRAY_SAMPLES=$samples CARDRAY_SEED=$seed
 
 # Build, then run through the runner of .cargo/config.toml (the one place the QEMU command
@@ -129,6 +156,10 @@ echo "math: $math"
 echo "profile: $profile"
 echo "shape_features: $shapes"
 grep -E "^[a-z_]+: " "$log"
+# The firmware reports whole counts; the division (one decimal, rounded half up) is here.
+awk -F': ' '$1 == "instructions" { i = $2 } $1 == "pixels" { p = $2 }
+  END { if (p > 0) { t = i * 20; t = (t - t % p) / p; t = int((t + 1) / 2)
+        printf "instructions_per_pixel: %d.%d\n", int(t / 10), t % 10 } }' "$log"
 size_tool=$(command -v llvm-size || command -v rust-size || true)
 if [[ -z $size_tool ]]; then
   echo "qemu.sh: no llvm-size or rust-size for the image sizes" >&2
@@ -153,6 +184,7 @@ fi
 [[ -n $sampling ]] && render_args+=(--sampling "$sampling")
 [[ -n $samples ]] && render_args+=(--samples "$samples")
 [[ -n $seed ]] && render_args+=(--seed "$seed")
+[[ -n $accel ]] && render_args+=(--accel "$accel")
 (cd "$root" && cargo run "${quiet[@]}" "${host_profile[@]}" -p cardray-host -- "${render_args[@]}")
 if cmp -s "$ppm" "$host_ppm"; then
   echo "matches_host: yes"

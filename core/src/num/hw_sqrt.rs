@@ -1,4 +1,7 @@
-//! The FPU's square root, `VSQRT.F32`, on Arm hard-float targets (Cortex-M4F, M7, M33 ...).
+//! The FPU's square root, `VSQRT.F32`, on Arm hard-float targets (Cortex-M4F, M7, M33 ...),
+//! and `VSQRT.F64` on those with a double-precision FPU (the Cortex-M7's FPv5-D16; feature
+//! `vsqrt-f64`, which needs `-C target-cpu=cortex-m7` or another CPU with double precision:
+//! elsewhere the assembler refuses the instruction).
 //!
 //! `libm::sqrtf` is a software routine of a few dozen instructions there; the FPU computes
 //! the same correctly rounded function in one. `examples/firmware/src/bin/sqrt-check.rs`
@@ -30,4 +33,28 @@ pub(crate) fn sqrtf(x: f32) -> f32 {
         );
     }
     root
+}
+
+/// The correctly rounded square root of `x`, by a double-precision FPU.
+#[cfg(feature = "vsqrt-f64")]
+#[inline]
+pub(crate) fn sqrt(x: f64) -> f64 {
+    let bits = x.to_bits();
+    let (low, high): (u32, u32);
+    // SAFETY: as for `sqrtf`, with the scratch register `d0`: the assembly reads the two
+    // halves of `x`, writes the two halves of the root and touches no memory and no stack.
+    unsafe {
+        core::arch::asm!(
+            "vmov d0, {lo}, {hi}",
+            "vsqrt.f64 d0, d0",
+            "vmov {low}, {high}, d0",
+            lo = in(reg) bits as u32,
+            hi = in(reg) (bits >> 32) as u32,
+            low = lateout(reg) low,
+            high = lateout(reg) high,
+            out("d0") _,
+            options(pure, nomem, nostack),
+        );
+    }
+    f64::from_bits(u64::from(high) << 32 | u64::from(low))
 }

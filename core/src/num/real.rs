@@ -208,6 +208,21 @@ impl Real for f64 {
     }
     #[inline]
     fn sqrt(self) -> Self {
+        // A double-precision FPU's VSQRT.F64 (feature `vsqrt-f64`, the Cortex-M7) and libm
+        // are both correctly rounded: the same bits (see `hw_sqrt`); `libm-sqrt` keeps libm.
+        #[cfg(all(
+            target_arch = "arm",
+            target_abi = "eabihf",
+            feature = "vsqrt-f64",
+            not(feature = "libm-sqrt")
+        ))]
+        return super::hw_sqrt::sqrt(self);
+        #[cfg(not(all(
+            target_arch = "arm",
+            target_abi = "eabihf",
+            feature = "vsqrt-f64",
+            not(feature = "libm-sqrt")
+        )))]
         libm::sqrt(self)
     }
     #[inline]

@@ -32,6 +32,8 @@ pub(crate) fn sqrt_name(real: &str) -> &'static str {
     )) && real == "f32"
     {
         "vsqrt.f32"
+    } else if cfg!(all(feature = "vsqrt-f64", not(feature = "libm-sqrt"))) && real == "f64" {
+        "vsqrt.f64"
     } else {
         "libm"
     }
@@ -47,13 +49,13 @@ mod arch {
 
     /// The core clock's period in ns as `NUM / DEN`, as QEMU 7.2 models each board:
     /// nRF51 (micro:bit) 16 MHz; Stellaris LM3S6965 80 ns (its 200 MHz PLL / 16, the reset
-    /// value of RCC.SYSDIV); MPS2 25 MHz. Checked on each board with a loop of exactly
+    /// value of RCC.SYSDIV); MPS2 (AN386 and AN500 alike) 25 MHz. Checked on each board with a loop of exactly
     /// 2,000,000 instructions (`subs`/`bne`, 10^6 times), which measured 2,000,000.
     #[cfg(board = "microbit")]
     const PERIOD_NS: (u64, u64) = (125, 2);
     #[cfg(board = "lm3s6965evb")]
     const PERIOD_NS: (u64, u64) = (80, 1);
-    #[cfg(board = "mps2-an386")]
+    #[cfg(any(board = "mps2-an386", board = "mps2-an500"))]
     const PERIOD_NS: (u64, u64) = (40, 1);
 
     const RELOAD: u32 = 0x00FF_FFFF;

@@ -133,37 +133,4 @@ impl Report {
         line.number(value);
         Self::finish(line);
     }
-
-    /// `numerator / denominator` with one decimal, rounded half up.
-    #[inline(never)]
-    pub(crate) fn tenths(&mut self, key: &str, numerator: u64, denominator: u64) {
-        let twentieths = divide(numerator.saturating_mul(20), denominator);
-        let tenths = twentieths / 2 + twentieths % 2;
-        let mut line = Self::start(key);
-        let whole = divide(tenths, 10);
-        line.number(whole);
-        line.text(b".");
-        line.number(tenths - 10 * whole);
-        Self::finish(line);
-    }
-}
-
-/// `n / d` (0 for `d == 0`) by shifting and subtracting: a few instructions of code instead
-/// of the compiler's general 64-bit division routine.
-fn divide(mut n: u64, d: u64) -> u64 {
-    if d == 0 {
-        return 0;
-    }
-    let mut quotient = 0;
-    let mut remainder = 0u64;
-    for _ in 0..64 {
-        remainder = remainder << 1 | n >> 63;
-        n <<= 1;
-        quotient <<= 1;
-        if remainder >= d {
-            remainder -= d;
-            quotient |= 1;
-        }
-    }
-    quotient
 }

@@ -48,13 +48,7 @@ fn run() -> ! {
         Some(out) => out,
         None => fail(b"no semihosting stdout"),
     };
-    let mut header = console::Line::new();
-    header.text(b"P6\n");
-    header.number(u64::from(WIDTH));
-    header.text(b" ");
-    header.number(u64::from(HEIGHT));
-    header.text(b"\n255\n");
-    if out.write(header.as_bytes()).is_err() {
+    if write_header(&mut out).is_err() {
         fail(b"writing the PPM header failed");
     }
 
@@ -82,11 +76,23 @@ fn run() -> ! {
     report.text("sqrt", board::sqrt_name(BakedReal::NAME).as_bytes());
     report.number("pixels", pixels);
     report.number("camera_rays", stats.samples);
+    // qemu.sh divides: instructions_per_pixel (no 64-bit division in the firmware).
     report.number("instructions", instructions);
-    report.tenths("instructions_per_pixel", instructions, pixels);
     report.number("stack_bytes", stack_bytes as u64);
     report.number("stack_region_bytes", painted.region_bytes() as u64);
     board::exit(0)
+}
+
+/// The PPM header. Its own frame: the line buffer is off the stack while the rows render.
+#[inline(never)]
+fn write_header(out: &mut console::Stdout) -> Result<(), ()> {
+    let mut header = console::Line::new();
+    header.text(b"P6\n");
+    header.number(u64::from(WIDTH));
+    header.text(b" ");
+    header.number(u64::from(HEIGHT));
+    header.text(b"\n255\n");
+    out.write(header.as_bytes())
 }
 
 /// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer).
