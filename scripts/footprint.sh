@@ -131,7 +131,7 @@ scanline=$((3 * size))
   echo "- **flash**: code, constants and \`.data\`'s initial values (\`llvm-size -A\`)."
   echo "- **RAM**: \`.data + .bss\`, plus the **stack**'s measured peak (painted at start-up,"
   echo "  scanned at the end). The stack holds the one row of pixels (3 x ${size} = ${scanline} bytes)"
-  echo "  and a 96-byte output buffer."
+  echo "  and a 96-byte output buffer. The firmware prints whole counts; \`qemu.sh\` divides."
   echo "- Profile \`release\` is \`opt-level = 3\` with LTO; \`small\` is \`opt-level = \"s\"\`."
   echo
   echo "## minray, ${size}², depth 3, f32"
@@ -144,14 +144,15 @@ scanline=$((3 * size))
     echo "| \`$t\` (${board[$t]}) | ${float[$t]} |$(cells "$k" ipp flash ram stack) $(n $total) |$(cells "$s" flash ipp)"
   done
   echo
-  budget=$((2048 + scanline))
-  echo "Targets: flash <= 16 KB, RAM + stack <= 2 KB + one scanline ($(n $budget) bytes), and"
-  echo "<= 1,500 instructions per pixel on the Cortex-M4F:"
+  budget=$((1024 + scanline))
+  echo "Targets (issue 13): flash <= 12 KB, RAM + stack <= 1 KB + one scanline ($(n $budget) bytes),"
+  echo "and on the Cortex-M4F <= 1,500 instructions per pixel with the listing's constants and"
+  echo "<= 1,000 with the card's:"
   echo
   for t in "${targets[@]}"; do
     k=$t.f32
     total=$((fig[$k.ram_bytes] + fig[$k.stack_bytes]))
-    flash_ok=no; ((fig[$k.flash_bytes] <= 16384)) && flash_ok=yes
+    flash_ok=no; ((fig[$k.flash_bytes] <= 12288)) && flash_ok=yes
     ram_ok=no; ((total <= budget)) && ram_ok=yes
     echo "- \`$t\`: flash $(kb "${fig[$k.flash_bytes]}") (met: $flash_ok), RAM + stack $(n $total) bytes (met: $ram_ok)."
   done
