@@ -101,6 +101,16 @@ measure "$m4.card" VARIANT=card "$m4"
 measure "$m4.card1" VARIANT=card DEPTH=1 "$m4"
 measure "$m4.listing1" DEPTH=1 "$m4"
 measure "$m4.panic-never" FEATURES=panic-never "$m4"
+# The fifth board: the Cortex-M7 (mps2-an500), double precision in hardware.
+m7=(BOARD=mps2-an500 "$m4")
+measure m7.f32 "${m7[@]}"
+measure m7.f64 REAL=f64 "${m7[@]}"
+measure m7.f64libm REAL=f64 FEATURES=libm-sqrt "${m7[@]}"
+measure m7.card64 REAL=f64 VARIANT=card "${m7[@]}"
+# A mesh in flash: the bunny and its BVH, and the same mesh searched linearly.
+bunny_size=${BUNNY_SIZE:-64}
+measure "$m4.bunny" "$m4" "$bunny_size" bunny
+measure "$m4.bunnynone" ACCEL=none TIMEOUT=3000 "$m4" "$bunny_size" bunny
 
 scanline=$((3 * size))
 {
@@ -121,7 +131,7 @@ scanline=$((3 * size))
   echo "- **flash**: code, constants and \`.data\`'s initial values (\`llvm-size -A\`)."
   echo "- **RAM**: \`.data + .bss\`, plus the **stack**'s measured peak (painted at start-up,"
   echo "  scanned at the end). The stack holds the one row of pixels (3 x ${size} = ${scanline} bytes)"
-  echo "  and a 96-byte output buffer."
+  echo "  and a 96-byte output buffer. The firmware prints whole counts; \`qemu.sh\` divides."
   echo "- Profile \`release\` is \`opt-level = 3\` with LTO; \`small\` is \`opt-level = \"s\"\`."
   echo
   echo "## minray, ${size}², depth 3, f32"
@@ -134,14 +144,15 @@ scanline=$((3 * size))
     echo "| \`$t\` (${board[$t]}) | ${float[$t]} |$(cells "$k" ipp flash ram stack) $(n $total) |$(cells "$s" flash ipp)"
   done
   echo
-  budget=$((2048 + scanline))
-  echo "Targets: flash <= 16 KB, RAM + stack <= 2 KB + one scanline ($(n $budget) bytes), and"
-  echo "<= 1,500 instructions per pixel on the Cortex-M4F:"
+  budget=$((1024 + scanline))
+  echo "Targets (issue 13): flash <= 12 KB, RAM + stack <= 1 KB + one scanline ($(n $budget) bytes),"
+  echo "and on the Cortex-M4F <= 1,500 instructions per pixel with the listing's constants and"
+  echo "<= 1,000 with the card's:"
   echo
   for t in "${targets[@]}"; do
     k=$t.f32
     total=$((fig[$k.ram_bytes] + fig[$k.stack_bytes]))
-    flash_ok=no; ((fig[$k.flash_bytes] <= 16384)) && flash_ok=yes
+    flash_ok=no; ((fig[$k.flash_bytes] <= 12288)) && flash_ok=yes
     ram_ok=no; ((total <= budget)) && ram_ok=yes
     echo "- \`$t\`: flash $(kb "${fig[$k.flash_bytes]}") (met: $flash_ok), RAM + stack $(n $total) bytes (met: $ram_ok)."
   done
@@ -188,6 +199,33 @@ scanline=$((3 * size))
     k=$t.f64
     echo "| \`$t\` |$(cells "$k" ipp flash stack)"
   done
+  echo
+  echo "## The Cortex-M7 (\`BOARD=mps2-an500\`, FPv5-D16: double precision in hardware)"
+  echo
+  echo "\`thumbv7em-none-eabihf\` built with \`-C target-cpu=cortex-m7\` and run on QEMU's"
+  echo "\`mps2-an500\`. In \`f64\` (the \`original\` hit strategy) the picture is the original C"
+  echo "program's bytes: \`cardray render --real f64\`'s, which the golden tests compare with"
+  echo "../shared/reference's program."
+  echo
+  echo "| minray, ${size}², depth 3 | instructions/pixel | flash | RAM (data+bss) | stack |"
+  echo "|---|---:|---:|---:|---:|"
+  echo "| \`f32\` (listing, VSQRT.F32) |$(cells m7.f32 ipp flash ram stack)"
+  echo "| \`f64\` (listing, VSQRT.F64: core feature \`vsqrt-f64\`) |$(cells m7.f64 ipp flash ram stack)"
+  echo "| \`f64\` (listing, libm's \`sqrt\`: \`FEATURES=libm-sqrt\`) |$(cells m7.f64libm ipp flash ram stack)"
+  echo "| \`f64\` (card, VSQRT.F64) |$(cells m7.card64 ipp flash ram stack)"
+  echo "| \`f64\` on the M4F (soft double), for comparison |$(cells "$m4.f64" ipp flash ram stack)"
+  echo
+  echo "## A mesh in flash: the bunny (\`examples/scenes/bunny.toml\`, ${bunny_size}², Cortex-M4F, f32)"
+  echo
+  echo "The Stanford bunny's 3,674 triangles (positions, normals, indices) and the BVH the host"
+  echo "builds over them, baked as statics the core's \`Mesh\` and \`Accel\` borrow, on a plane,"
+  echo "lit by a point light and a two-sample sphere light. Both pictures equal \`cardray render"
+  echo "--real f32\`'s (with \`--accel none\` for the second)."
+  echo
+  echo "| mesh structure | instructions/pixel | flash | RAM (data+bss) | stack |"
+  echo "|---|---:|---:|---:|---:|"
+  echo "| BVH (${fig[$m4.bunny.mesh_structures]#mesh 0: bvh, }) |$(cells "$m4.bunny" ipp flash ram stack)"
+  echo "| none (\`ACCEL=none\`: every ray tests every triangle) |$(cells "$m4.bunnynone" ipp flash ram stack)"
   echo
   echo "## Number formats and maths (minray, ${size}², depth 3)"
   echo
