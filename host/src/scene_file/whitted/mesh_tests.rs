@@ -256,18 +256,3 @@ fn every_mesh_error_names_the_scene_line_and_the_obj_line() {
         &["a mesh has no radius (it takes file, smooth)"],
     );
 }
-
-#[test]
-fn a_mesh_scene_is_not_baked_yet() {
-    let dir = tempfile::tempdir().unwrap();
-    obj(dir.path(), "m.obj", SQUARE);
-    let file = read(dir.path(), MESH).unwrap();
-    let options = crate::bake::WorldBakeOptions {
-        real: crate::formats::Format::F32,
-        math: crate::formats::Maths::Exact,
-        settings: file.settings,
-    };
-    let e = crate::bake::bake_world(&file, &options).unwrap_err();
-    assert_eq!(e.line, Some(line_of(dir.path(), "shape = \"mesh\"") - 1));
-    assert!(e.message.contains("meshes cannot be baked yet"), "{e}");
-}
