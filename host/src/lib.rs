@@ -5,7 +5,10 @@
 //!   [`shape_kinds`] is the one table of the lecture renderer's primitives.
 //! - [`formats`] turns `--real` and `--math` into the core's number types.
 //! - [`render`] renders a loaded scene of either renderer in any of them; [`parallel`]
-//!   renders rows on every core, [`output`] writes pictures and other files atomically.
+//!   renders rows on every core (with a [`progress`] bar on a terminal), [`output`] writes
+//!   pictures and other files atomically.
+//! - [`band`] renders and reads band files (rows of a picture rendered apart, on other
+//!   machines), and [`merge`] puts them back together into the whole render's bytes.
 //! - [`obj`] reads Wavefront OBJ meshes (`shape = "mesh"`, `cardray bench-rays`), and
 //!   [`bench_rays`] times camera and shadow rays at one, as the Embree anchor does.
 //! - [`accel`] builds acceleration structures into owned arrays and picks one for `auto`.
@@ -17,12 +20,15 @@
 pub mod accel;
 pub mod analyze;
 pub mod bake;
+pub mod band;
 pub mod bench_rays;
 pub mod chart;
 pub mod formats;
+pub mod merge;
 pub mod obj;
 pub mod output;
 pub mod parallel;
+pub mod progress;
 pub mod qemu;
 pub mod render;
 pub mod scene_file;

@@ -40,6 +40,8 @@ enum Command {
     Analyze(cardray_host::analyze::AnalyzeArgs),
     /// Time camera and shadow rays at an OBJ mesh, as the Embree anchor does (one line).
     BenchRays(cardray_host::bench_rays::BenchRaysArgs),
+    /// Put band files (`cardray render --band I/N`) back together into the whole picture.
+    Merge(MergeArgs),
 }
 
 #[derive(Debug, Args)]
@@ -149,6 +151,26 @@ struct RenderArgs {
     /// Print nothing on success.
     #[arg(short, long)]
     quiet: bool,
+    /// Render only band I of N, rows I*H/N to (I+1)*H/N of the whole picture, into a band
+    /// file (`-o part-I.band`) for `cardray merge`.
+    #[arg(long, value_name = "I/N")]
+    band: Option<cardray_host::band::BandSpec>,
+}
+
+#[derive(Debug, Args)]
+struct MergeArgs {
+    /// The band files, in any order: every band of one render, once each.
+    #[arg(required = true)]
+    parts: Vec<PathBuf>,
+    /// The picture to write; `.ppm` (binary P6) or `.png`.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Write plain-text P3 instead of binary P6 (`.ppm` only).
+    #[arg(long)]
+    ascii: bool,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    quiet: bool,
 }
 
 /// `--first-hit HOW`: `ray-cast` or `id-buffer`.
@@ -197,6 +219,7 @@ fn main() -> ExitCode {
         Command::BenchRays(args) => report(cardray_host::bench_rays::run(&args)),
         Command::Render(args) => report(render_command(&args)),
         Command::Bake(args) => report(bake_command(&args)),
+        Command::Merge(args) => report(merge_command(&args)),
     }
 }
 
@@ -229,13 +252,14 @@ fn report(result: Result<(), String>) -> ExitCode {
 }
 
 fn render_command(args: &RenderArgs) -> Result<(), String> {
+    cardray_host::progress::show_on_terminal(!args.quiet);
     refuse_output_over_input(&[&args.output], &[&args.scene]).map_err(|e| e.to_string())?;
     let file = match scene_file::load_any(&args.scene).map_err(|e| e.to_string())? {
         AnyScene::Minray(file) => file,
         AnyScene::World(world) => return render_world::render(args, &world),
     };
     render_world::refuse_lecture_options(args)?;
-    let format = PictureFormat::from_path(&args.output, args.ascii).map_err(|e| e.to_string())?;
+    let format = output_format(args)?;
     let (width, height) = match (args.size, args.width, args.height) {
         (Some(n), _, _) => (n, n),
         (None, Some(w), Some(h)) => (w, h),
@@ -259,6 +283,9 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
             variant,
             hit_strategy: strategy,
         },
+    };
+    let Some(format) = format else {
+        return render_band(args, &job);
     };
     let (_, chosen) = job.to_file((args.real, args.math), &args.output, format, threads(args))?;
     let Built::Minray(chosen) = chosen else {
@@ -292,4 +319,88 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
 fn threads(args: &RenderArgs) -> Threads {
     args.threads
         .map_or(Threads::AllCores, |n| Threads::Count(n as usize))
+}
+
+/// The picture format `-o` asks for, or `None` for a band file (`--band`).
+fn output_format(args: &RenderArgs) -> Result<Option<PictureFormat>, String> {
+    let is_band = args
+        .output
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("band"));
+    match (args.band, is_band) {
+        (Some(_), true) if args.ascii => {
+            Err("--ascii applies to .ppm output only, not to band files".to_owned())
+        }
+        (Some(_), true) => Ok(None),
+        (Some(band), false) => Err(format!(
+            "{}: --band {band} writes a band file; name it with .band (part-{}.band, say) \
+             and put the bands together with cardray merge",
+            args.output.display(),
+            band.index
+        )),
+        (None, true) => Err(format!(
+            "{}: a .band file is one band of a render; give --band I/N",
+            args.output.display()
+        )),
+        (None, false) => PictureFormat::from_path(&args.output, args.ascii)
+            .map(Some)
+            .map_err(|e| e.to_string()),
+    }
+}
+
+/// `cardray render --band I/N`: one band of `job` into a band file.
+fn render_band(args: &RenderArgs, job: &Job<'_>) -> Result<(), String> {
+    let band = args
+        .band
+        .ok_or("internal error: a band render without --band")?;
+    let started = Instant::now();
+    let (stats, _, header) = cardray_host::band::render_to_file(
+        job,
+        (args.real, args.math),
+        &args.scene,
+        band,
+        &args.output,
+        threads(args),
+    )?;
+    if !args.quiet {
+        let rows = header.rows();
+        let settings: Vec<String> = header
+            .render
+            .settings
+            .iter()
+            .map(|(name, value)| format!("{name} {value}"))
+            .collect();
+        eprintln!(
+            "cardray: {} -> {} (band {band}: rows {}..{} of {}x{}; {}; {}): {} camera rays in \
+             {:.2} s",
+            args.scene.display(),
+            args.output.display(),
+            rows.start,
+            rows.end,
+            header.render.width,
+            header.render.height,
+            settings.join(", "),
+            threads(args),
+            stats.samples,
+            started.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
+
+/// `cardray merge`: band files into the whole picture.
+fn merge_command(args: &MergeArgs) -> Result<(), String> {
+    let started = Instant::now();
+    let merged = cardray_host::merge::merge(&args.parts, &args.output, args.ascii)?;
+    if !args.quiet {
+        eprintln!(
+            "cardray: merged {} bands -> {} ({}x{}) in {:.2} s",
+            merged.bands,
+            args.output.display(),
+            merged.width,
+            merged.height,
+            started.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
 }

@@ -403,3 +403,46 @@ mod tests {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// AtomicFile: a minimal version for band files (host/src/band.rs), appended by the bands
+// work; the integrator replaces this block with output.rs's real `AtomicFile` (same shape:
+// `create`, `writer`, `commit`).
+// ---------------------------------------------------------------------------------------
+
+/// Any file written to a temporary file beside `path`, renamed into place on
+/// [`AtomicFile::commit`] and removed if dropped uncommitted.
+#[derive(Debug)]
+pub struct AtomicFile {
+    path: PathBuf,
+    writer: BufWriter<tempfile::NamedTempFile>,
+}
+
+impl AtomicFile {
+    /// Creates the temporary file in `path`'s directory.
+    pub fn create(path: &Path) -> Result<Self, OutputError> {
+        let temp = temp_beside(path)
+            .map_err(|e| OutputError::new(path, format!("cannot create a file there: {e}")))?;
+        Ok(Self {
+            path: path.to_owned(),
+            writer: BufWriter::new(temp),
+        })
+    }
+
+    /// Where the bytes go.
+    pub fn writer(&mut self) -> &mut impl Write {
+        &mut self.writer
+    }
+
+    /// Flushes the file and renames it into place.
+    pub fn commit(self) -> Result<(), OutputError> {
+        let path = self.path;
+        let temp = self
+            .writer
+            .into_inner()
+            .map_err(|e| OutputError::new(&path, e.error().to_string()))?;
+        temp.persist(&path)
+            .map_err(|e| OutputError::new(&path, e.error.to_string()))?;
+        Ok(())
+    }
+}

@@ -7,7 +7,6 @@ use cardray::whitted;
 use cardray_host::accel::Choice;
 use cardray_host::bake::SamplingChoice;
 use cardray_host::formats;
-use cardray_host::output::PictureFormat;
 use cardray_host::render::{Built, Job};
 use cardray_host::scene_file::{
     BuildReport, DEFAULT_MAX_DEPTH, DEFAULT_SAMPLES, DEFAULT_THRESHOLD, WorldFile,
@@ -29,7 +28,7 @@ pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> 
             ));
         }
     }
-    let format = PictureFormat::from_path(&args.output, args.ascii).map_err(|e| e.to_string())?;
+    let format = super::output_format(args)?;
     let settings = settings(args, file)?;
     for line in mesh_warnings(file) {
         eprintln!("cardray: warning: {line}");
@@ -41,6 +40,9 @@ pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> 
         file,
         settings,
         accel,
+    };
+    let Some(format) = format else {
+        return super::render_band(args, &job);
     };
     let (stats, built) = job.to_file((args.real, args.math), &args.output, format, threads)?;
     let real = formats::describe(args.real, args.math);
