@@ -138,7 +138,12 @@ fn parts_of_other_renders_are_refused() {
     };
 
     // Another seed, other samples, another size, another band count, another format.
-    let seed = part("seed.band", "1/3", &["--size", "12", "--samples", "2", "--seed", "9"], &cornell);
+    let seed = part(
+        "seed.band",
+        "1/3",
+        &["--size", "12", "--samples", "2", "--seed", "9"],
+        &cornell,
+    );
     merge(
         &[&parts[0], &seed, &parts[2]],
         &format!(
@@ -146,17 +151,38 @@ fn parts_of_other_renders_are_refused() {
             parts[0].display()
         ),
     );
-    let samples = part("samples.band", "1/3", &["--size", "12", "--samples", "3"], &cornell);
+    let samples = part(
+        "samples.band",
+        "1/3",
+        &["--size", "12", "--samples", "3"],
+        &cornell,
+    );
     merge(
         &[&parts[0], &samples, &parts[2]],
         "setting sampling jittered 3 against jittered 2",
     );
-    let size = part("size.band", "1/3", &["--size", "13", "--samples", "2"], &cornell);
-    merge(&[&parts[0], &size, &parts[2]], "a 13x13 picture against 12x12");
+    let size = part(
+        "size.band",
+        "1/3",
+        &["--size", "13", "--samples", "2"],
+        &cornell,
+    );
+    merge(
+        &[&parts[0], &size, &parts[2]],
+        "a 13x13 picture against 12x12",
+    );
     let four = part("four.band", "1/4", &flags, &cornell);
     merge(&[&parts[0], &four, &parts[2]], "4 bands against 3");
-    let f32 = part("f32.band", "1/3", &["--size", "12", "--samples", "2", "--real", "f32"], &cornell);
-    merge(&[&parts[0], &f32, &parts[2]], "setting real f32 against f64");
+    let f32 = part(
+        "f32.band",
+        "1/3",
+        &["--size", "12", "--samples", "2", "--real", "f32"],
+        &cornell,
+    );
+    merge(
+        &[&parts[0], &f32, &parts[2]],
+        "setting real f32 against f64",
+    );
 
     // The same scene with one byte changed is another scene.
     let copy = d.join("cornell-copy.toml");
@@ -170,16 +196,38 @@ fn parts_of_other_renders_are_refused() {
     );
 
     // The acceleration structure changes no byte: it is recorded, not compared.
-    let bvh = part("bvh.band", "1/3", &["--size", "12", "--samples", "2", "--accel", "bvh"], &cornell);
-    ok(&["merge", "-o", s(&out), "-q", s(&parts[0]), s(&bvh), s(&parts[2])]);
+    let bvh = part(
+        "bvh.band",
+        "1/3",
+        &["--size", "12", "--samples", "2", "--accel", "bvh"],
+        &cornell,
+    );
+    ok(&[
+        "merge",
+        "-o",
+        s(&out),
+        "-q",
+        s(&parts[0]),
+        s(&bvh),
+        s(&parts[2]),
+    ]);
     std::fs::remove_file(&out).unwrap();
 
     // Missing and duplicate bands.
-    merge(&[&parts[0], &parts[2]], "1 of 3 bands missing: 1/3 (rows 4..8)");
-    merge(&[&parts[0], &parts[1], &parts[1], &parts[2]], "band 1/3 is given twice");
+    merge(
+        &[&parts[0], &parts[2]],
+        "1 of 3 bands missing: 1/3 (rows 4..8)",
+    );
+    merge(
+        &[&parts[0], &parts[1], &parts[1], &parts[2]],
+        "band 1/3 is given twice",
+    );
     let again = d.join("again.band");
     std::fs::copy(&parts[1], &again).unwrap();
-    merge(&[&parts[0], &parts[1], &again, &parts[2]], "band 1/3 is given twice");
+    merge(
+        &[&parts[0], &parts[1], &again, &parts[2]],
+        "band 1/3 is given twice",
+    );
 }
 
 #[test]
@@ -190,7 +238,11 @@ fn damaged_files_are_refused() {
     let parts = bands(d, &minray, &["--size", "10"], 2);
     let out = d.join("out.ppm");
     let merge = |second: &Path, message: &str| {
-        refused(&["merge", "-o", s(&out), s(&parts[0]), s(second)], &out, message);
+        refused(
+            &["merge", "-o", s(&out), s(&parts[0]), s(second)],
+            &out,
+            message,
+        );
     };
     let bytes = std::fs::read(&parts[1]).unwrap();
 
@@ -211,7 +263,10 @@ fn damaged_files_are_refused() {
     let last_pixel = bytes.len() - 73;
     damaged[last_pixel] ^= 0x10;
     std::fs::write(&flipped, damaged).unwrap();
-    merge(&flipped, "flipped.band: damaged: its bytes do not match its SHA-256 line");
+    merge(
+        &flipped,
+        "flipped.band: damaged: its bytes do not match its SHA-256 line",
+    );
 
     let picture = d.join("picture.ppm");
     ok(&["render", &minray, "-o", s(&picture), "--size", "10", "-q"]);
@@ -234,23 +289,64 @@ fn band_arguments_are_checked() {
         "a .band file is one band of a render; give --band I/N",
     );
     refused(
-        &["render", &minray, "-o", s(&ppm), "--size", "8", "--band", "0/2"],
+        &[
+            "render",
+            &minray,
+            "-o",
+            s(&ppm),
+            "--size",
+            "8",
+            "--band",
+            "0/2",
+        ],
         &ppm,
         "--band 0/2 writes a band file; name it with .band",
     );
     refused(
-        &["render", &minray, "-o", s(&band), "--size", "8", "--band", "0/9"],
+        &[
+            "render",
+            &minray,
+            "-o",
+            s(&band),
+            "--size",
+            "8",
+            "--band",
+            "0/9",
+        ],
         &band,
         "9 bands but the picture has only 8 rows",
     );
     refused(
-        &["render", &minray, "-o", s(&band), "--size", "8", "--band", "2/2"],
+        &[
+            "render",
+            &minray,
+            "-o",
+            s(&band),
+            "--size",
+            "8",
+            "--band",
+            "2/2",
+        ],
         &band,
         "expected I/N with 0 <= I < N",
     );
     let out = d.join("out.ppm");
-    refused(&["merge", "-o", s(&out), s(&band)], &out, "part.band: No such file");
-    ok(&["render", &minray, "-o", s(&band), "--size", "8", "--band", "0/1", "-q"]);
+    refused(
+        &["merge", "-o", s(&out), s(&band)],
+        &out,
+        "part.band: No such file",
+    );
+    ok(&[
+        "render",
+        &minray,
+        "-o",
+        s(&band),
+        "--size",
+        "8",
+        "--band",
+        "0/1",
+        "-q",
+    ]);
     refused(
         &["merge", "-o", s(&band), s(&band)],
         &d.join("nothing"),

@@ -162,7 +162,11 @@ impl Header {
     pub fn to_text(&self) -> String {
         use std::fmt::Write as _;
         let r = &self.render;
-        let mut s = format!("{MAGIC}\nversion {}\nscene sha256:{}\n", r.version, hex(&r.scene));
+        let mut s = format!(
+            "{MAGIC}\nversion {}\nscene sha256:{}\n",
+            r.version,
+            hex(&r.scene)
+        );
         for mesh in &r.meshes {
             let _ = writeln!(s, "mesh sha256:{}", hex(mesh));
         }
@@ -210,7 +214,10 @@ impl Header {
         }
         if a.settings != b.settings {
             let names = |s: &[(String, String)]| {
-                s.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(" ")
+                s.iter()
+                    .map(|(n, _)| n.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" ")
             };
             return Some(format!(
                 "settings {} against {}",
@@ -318,9 +325,10 @@ pub fn read_header(bytes: &[u8]) -> Result<(Header, usize), BandError> {
             .map_err(|message| BandError::Header { line, message })?;
     }
     let last = text.split('\n').count();
-    let header = parser
-        .finish()
-        .map_err(|message| BandError::Header { line: last, message })?;
+    let header = parser.finish().map_err(|message| BandError::Header {
+        line: last,
+        message,
+    })?;
     Ok((header, end + 2))
 }
 
@@ -531,7 +539,8 @@ pub fn render_to_file(
             hasher: Sha256::new(),
             row: Vec::with_capacity(width as usize * 3),
         };
-        sink.write_all(header.to_text().as_bytes()).map_err(written)?;
+        sink.write_all(header.to_text().as_bytes())
+            .map_err(written)?;
         let stats = parallel::render_rows(renderer, header.rows(), threads, &mut sink).map_err(
             |e| match e {
                 RenderError::Scene(e) => job.describe(&e),
@@ -551,7 +560,11 @@ pub fn render_to_file(
 }
 
 /// Every setting of `job` that affects the bytes, by name, in a fixed order.
-fn settings_of(job: &Job<'_>, (format, maths): (Format, Maths), built: &Built) -> Vec<(String, String)> {
+fn settings_of(
+    job: &Job<'_>,
+    (format, maths): (Format, Maths),
+    built: &Built,
+) -> Vec<(String, String)> {
     let mut s = vec![
         ("real".to_owned(), format.name().to_owned()),
         ("math".to_owned(), maths.name().to_owned()),
@@ -719,13 +732,16 @@ mod tests {
         longer.push(b'\n');
         assert!(matches!(read(&longer), Err(BandError::TooLong { .. })));
         let mut flipped = bytes.clone();
-        let (start, _) = read_header(&bytes).map(|(_, s)| (s, ())).unwrap();
+        let (_, start) = read_header(&bytes).unwrap();
         flipped[start] ^= 1;
         assert_eq!(read(&flipped), Err(BandError::Checksum));
         assert_eq!(read(b"P6\n3 5\n255\n\n"), Err(BandError::NotABand));
         let text = String::from_utf8_lossy(&bytes).replace("size 3 5", "size 3 x");
         assert!(
-            matches!(read(text.as_bytes()), Err(BandError::Header { line: 5, .. })),
+            matches!(
+                read(text.as_bytes()),
+                Err(BandError::Header { line: 5, .. })
+            ),
             "{:?}",
             read(text.as_bytes())
         );

@@ -100,23 +100,34 @@ where
         for _ in 0..workers {
             scope.spawn(|| ring.work(source, &next, rows.clone()));
         }
-        let result = (|| {
-            for y in rows.clone() {
-                // None: a worker panicked; the scope passes its panic on.
-                let Some(slot) = ring.wait_for(y - rows.start) else {
-                    break;
-                };
-                let guard = ring.slots[slot].lock().unwrap_or_else(PoisonError::into_inner);
-                let (row, samples) = &*guard;
-                deliver(sink, y, row, *samples, &mut stats, &mut progress)?;
-                drop(guard);
-                ring.delivered();
-            }
-            Ok(stats)
-        })();
+        let result = deliver_in_order(&ring, rows.clone(), sink, &mut stats, &mut progress);
         ring.stop();
-        result
+        result.map(|()| stats)
     })
+}
+
+/// The delivering thread: rows to the sink in order, as the workers complete them.
+fn deliver_in_order<S: ScanlineSink + ?Sized>(
+    ring: &Ring,
+    rows: Range<u32>,
+    sink: &mut S,
+    stats: &mut RenderStats,
+    progress: &mut Progress,
+) -> Result<(), RenderError<S::Error>> {
+    for y in rows.clone() {
+        // None: a worker panicked; the scope passes its panic on.
+        let Some(slot) = ring.wait_for(y - rows.start) else {
+            break;
+        };
+        let guard = ring.slots[slot]
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
+        let (row, samples) = &*guard;
+        deliver(sink, y, row, *samples, stats, progress)?;
+        drop(guard);
+        ring.delivered();
+    }
+    Ok(())
 }
 
 /// Hands row `y` to the sink and counts it.
@@ -194,7 +205,10 @@ impl Ring {
             {
                 let mut state = self.lock();
                 while !state.stop && i >= state.delivered + len {
-                    state = self.changed.wait(state).unwrap_or_else(PoisonError::into_inner);
+                    state = self
+                        .changed
+                        .wait(state)
+                        .unwrap_or_else(PoisonError::into_inner);
                 }
                 if state.stop {
                     return;
@@ -202,7 +216,9 @@ impl Ring {
             }
             let slot = (i % len) as usize;
             {
-                let mut guard = self.slots[slot].lock().unwrap_or_else(PoisonError::into_inner);
+                let mut guard = self.slots[slot]
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner);
                 let (row, samples) = &mut *guard;
                 *samples = source.render_row(y, row);
             }
@@ -219,7 +235,10 @@ impl Ring {
             if state.stop {
                 return None;
             }
-            state = self.changed.wait(state).unwrap_or_else(PoisonError::into_inner);
+            state = self
+                .changed
+                .wait(state)
+                .unwrap_or_else(PoisonError::into_inner);
         }
         Some(slot)
     }
