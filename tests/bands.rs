@@ -256,7 +256,14 @@ fn damaged_files_are_refused() {
     let mut more = bytes.clone();
     more.extend_from_slice(b"x");
     std::fs::write(&long, more).unwrap();
-    merge(&long, "long.band: 5");
+    merge(
+        &long,
+        &format!(
+            "long.band: {} bytes, but its header asks for {}: not one band file",
+            bytes.len() + 1,
+            bytes.len()
+        ),
+    );
 
     let flipped = d.join("flipped.band");
     let mut damaged = bytes.clone();
