@@ -8,8 +8,9 @@
 //! bytes for any number of threads, a thread never waits for a slow row of another unless
 //! it is a whole ring ahead, and memory is the ring (a few rows a thread), allocated once.
 //!
-//! Whole rows measured better than tiles (`docs/scale.md`): a row is what renderers trace
-//! together ([`PixelRenderer::render_row`]) and what the sink takes.
+//! Whole rows rather than tiles: a row is what renderers trace together
+//! ([`PixelRenderer::render_row`]) and what the sink takes. The measurements so far
+//! (`benches/distribution.rs`, `docs/scale.md`) were taken under heavy load and disagree.
 
 use std::fmt;
 use std::ops::Range;
