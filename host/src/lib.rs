@@ -6,6 +6,8 @@
 //! - [`formats`] turns `--real` and `--math` into the core's number types.
 //! - [`render`] renders a loaded scene of either renderer in any of them; [`parallel`]
 //!   renders rows on every core, [`output`] writes pictures and other files atomically.
+//! - [`guard`] counts what a render costs before it starts; [`plan`] turns that into
+//!   core-hours and bands (`cardray plan`).
 //! - [`obj`] reads Wavefront OBJ meshes (`shape = "mesh"`, `cardray bench-rays`), and
 //!   [`bench_rays`] times camera and shadow rays at one, as the Embree anchor does.
 //! - [`accel`] builds acceleration structures into owned arrays and picks one for `auto`.
@@ -20,9 +22,11 @@ pub mod bake;
 pub mod bench_rays;
 pub mod chart;
 pub mod formats;
+pub mod guard;
 pub mod obj;
 pub mod output;
 pub mod parallel;
+pub mod plan;
 pub mod qemu;
 pub mod render;
 pub mod scene_file;

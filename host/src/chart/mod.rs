@@ -14,7 +14,7 @@ use cardray::{Rgb8, minray, whitted};
 use clap::Args;
 
 use crate::formats::{Format, Maths};
-use crate::output::write_atomically;
+use crate::output::{refuse_output_over_input, write_all_atomically};
 use crate::qemu::{self, Firmware, FirmwareRun};
 use crate::render::{Job, MinraySettings};
 use crate::scene_file::{self, AnyScene, SceneFile, WorldFile};
@@ -304,8 +304,11 @@ pub const REFERENCE_SAMPLES: u32 = 8;
 pub fn run(args: &ChartArgs) -> Result<(), String> {
     let mut outputs = vec![args.output.as_path()];
     outputs.extend(args.csv.as_deref());
-    crate::output::refuse_output_over_input(&outputs, &[&args.scene]).map_err(|e| e.to_string())?;
+    refuse_output_over_input(&outputs, &[&args.scene]).map_err(|e| e.to_string())?;
     let any = scene_file::load_any(&args.scene).map_err(|e| e.to_string())?;
+    // The meshes the scene reads are inputs too.
+    refuse_output_over_input(&outputs, &crate::render::inputs(&args.scene, &any))
+        .map_err(|e| e.to_string())?;
     let scene = ChartScene::of(&any, args.minray_variant)?;
     let variant = match scene {
         ChartScene::Minray(_, variant) => Some(variant),
@@ -405,10 +408,10 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
         || args.scene.display().to_string(),
         |n| n.to_string_lossy().into_owned(),
     );
-    if let Some(path) = &args.csv {
-        write_atomically(path, csv(&name, variant, args.repeats, &rows).as_bytes())
-            .map_err(|e| format!("{}: {e}", path.display()))?;
-    }
+    let table = args
+        .csv
+        .as_ref()
+        .map(|_| csv(&name, variant, args.repeats, &rows));
     let qemu_note = match &firmware {
         Ok(_) => None,
         Err(why) => Some(why.as_str()),
@@ -429,8 +432,16 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
             n = REFERENCE_SAMPLES
         ),
     };
-    draw_chart(&args.output, &title, variant.is_some(), &rows, qemu_note)?;
+    let png = draw_chart(&title, variant.is_some(), &rows, qemu_note)?;
+    let mut files: Vec<(&std::path::Path, &[u8])> = vec![(&args.output, &png)];
+    if let (Some(path), Some(table)) = (&args.csv, &table) {
+        files.push((path, table.as_bytes()));
+    }
+    write_all_atomically(&files).map_err(|e| e.to_string())?;
     say(&format!("wrote {}", args.output.display()));
+    if let Some(path) = &args.csv {
+        say(&format!("wrote {}", path.display()));
+    }
     Ok(())
 }
 

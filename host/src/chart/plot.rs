@@ -1,11 +1,9 @@
 //! The chart's picture: error against cost on log axes, a panel per cost measure.
 
 use std::fmt;
-use std::path::Path;
 
 use super::{Cost, Row};
 use crate::formats::{Format, Maths};
-use crate::output::write_atomically;
 
 /// Registers the embedded font under plotters' default family, once.
 pub(crate) fn register_font() {
@@ -39,14 +37,14 @@ fn format_colour(format: Format) -> plotters::style::RGBColor {
     }
 }
 
-/// Draws the chart: one panel per cost measure, error against cost on log axes.
+/// Draws the chart, one panel per cost measure, error against cost on log axes, and
+/// returns it as a PNG file's bytes (the caller writes it with the CSV, both or neither).
 pub fn draw_chart(
-    path: &Path,
     title: &str,
     minray: bool,
     rows: &[Row],
     qemu_note: Option<&str>,
-) -> Result<(), String> {
+) -> Result<Vec<u8>, String> {
     use plotters::prelude::*;
     register_font();
     // A panel per cost measure that has figures; the others are named in the title band.
@@ -120,7 +118,7 @@ pub fn draw_chart(
     image
         .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .map_err(|e| e.to_string())?;
-    write_atomically(path, &png).map_err(|e| format!("{}: {e}", path.display()))
+    Ok(png)
 }
 
 /// An axis number without needless digits: `0.001`, `2.5`, `300`, `12k`, `3.4M`.
@@ -407,7 +405,8 @@ mod tests {
                 note: String::new(),
             })
             .collect();
-        draw_chart(&path, "test", true, &rows, Some("not measured")).unwrap();
+        let png = draw_chart("test", true, &rows, Some("not measured")).unwrap();
+        crate::output::write_atomically(&path, &png).unwrap();
         let image = image::open(&path).unwrap().to_rgb8();
         // Host and M0 have figures, the M4F none: two panels, the M4F named in the title.
         assert_eq!(image.dimensions(), (PANEL.0 * 2, PANEL.1 + TITLE));
