@@ -9,10 +9,12 @@ use cardray_host::accel::Choice;
 use cardray_host::analyze;
 use cardray_host::bake::SamplingChoice;
 use cardray_host::formats::{self, Format, Maths};
-use cardray_host::output::{PictureFormat, refuse_output_over_input};
+use cardray_host::guard::{Cost, Rate};
+use cardray_host::output::{self, PictureFormat, refuse_output_over_input};
 use cardray_host::parallel::Threads;
-use cardray_host::render::{Built, Job, MinraySettings};
-use cardray_host::scene_file::{self, AnyScene};
+use cardray_host::plan::Plan;
+use cardray_host::render::{self, Built, Job, MinraySettings};
+use cardray_host::scene_file::{self, AnyScene, SceneFile};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 mod render_world;
@@ -40,6 +42,23 @@ enum Command {
     Analyze(cardray_host::analyze::AnalyzeArgs),
     /// Time camera and shadow rays at an OBJ mesh, as the Embree anchor does (one line).
     BenchRays(cardray_host::bench_rays::BenchRaysArgs),
+    /// Plan a big render: rays, core-hours and bands for a number of cores, from a short
+    /// sample of its pixels (takes `render`'s options; writes nothing).
+    #[command(mut_arg("output", |a| a
+        .required(false)
+        .default_value("plan.png")
+        .help("The picture the render would write: its format decides the output's size \
+               and the time to write it (nothing is written)")))]
+    Plan(PlanArgs),
+}
+
+#[derive(Debug, Args)]
+struct PlanArgs {
+    /// Cores to plan for (default: this machine's).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    cores: Option<u32>,
+    #[command(flatten)]
+    render: RenderArgs,
 }
 
 #[derive(Debug, Args)]
@@ -149,6 +168,10 @@ struct RenderArgs {
     /// Print nothing on success.
     #[arg(short, long)]
     quiet: bool,
+    /// Render even when over the cost limits (1e10 rays or 4 GB of output); without it such
+    /// a render is refused before it starts, with its figures (see `cardray plan`).
+    #[arg(long)]
+    yes: bool,
 }
 
 /// `--first-hit HOW`: `ray-cast` or `id-buffer`.
@@ -190,6 +213,12 @@ enum StrategyArg {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Ctrl-C, a kill or a closed terminal removes the file being written.
+    if let Err(e) = output::remove_unfinished_files_on_signals() {
+        eprintln!(
+            "cardray: warning: no signal handler ({e}): an interrupted run may leave a .partial file"
+        );
+    }
     match cli.command {
         Command::Chart(args) => report(cardray_host::chart::run(&args)),
         Command::Analyze(args) => report(analyze::run(&args)),
@@ -197,6 +226,7 @@ fn main() -> ExitCode {
         Command::BenchRays(args) => report(cardray_host::bench_rays::run(&args)),
         Command::Render(args) => report(render_command(&args)),
         Command::Bake(args) => report(bake_command(&args)),
+        Command::Plan(args) => report(plan_command(&args)),
     }
 }
 
@@ -214,6 +244,11 @@ fn bake_command(args: &BakeArgs) -> Result<(), String> {
         samples: args.samples,
         seed: args.seed,
     };
+    // The meshes a scene reads are inputs too (bake_file checks the scene itself).
+    if let Ok(any) = scene_file::load_any(&args.scene) {
+        refuse_output_over_input(&[&args.output], &render::inputs(&args.scene, &any))
+            .map_err(|e| e.to_string())?;
+    }
     cardray_host::bake::bake_file(&args.scene, &args.output, &choices)
 }
 
@@ -230,37 +265,36 @@ fn report(result: Result<(), String>) -> ExitCode {
 
 fn render_command(args: &RenderArgs) -> Result<(), String> {
     refuse_output_over_input(&[&args.output], &[&args.scene]).map_err(|e| e.to_string())?;
-    let file = match scene_file::load_any(&args.scene).map_err(|e| e.to_string())? {
+    let any = scene_file::load_any(&args.scene).map_err(|e| e.to_string())?;
+    refuse_output_over_input(&[&args.output], &render::inputs(&args.scene, &any))
+        .map_err(|e| e.to_string())?;
+    let file = match any {
         AnyScene::Minray(file) => file,
         AnyScene::World(world) => return render_world::render(args, &world),
     };
     render_world::refuse_lecture_options(args)?;
     let format = PictureFormat::from_path(&args.output, args.ascii).map_err(|e| e.to_string())?;
-    let (width, height) = match (args.size, args.width, args.height) {
-        (Some(n), _, _) => (n, n),
-        (None, Some(w), Some(h)) => (w, h),
-        _ => (file.width, file.height),
+    let job = minray_job(args, &file);
+    let Job::Minray {
+        settings:
+            MinraySettings {
+                width,
+                height,
+                depth,
+                variant,
+                hit_strategy: strategy,
+            },
+        ..
+    } = job
+    else {
+        unreachable!("minray_job makes a minray job");
     };
-    let variant = args
-        .minray_variant
-        .map_or(file.variant.unwrap_or_default(), VariantArg::variant);
-    let strategy = args.hit_strategy.map(|s| match s {
-        StrategyArg::Original => minray::HitStrategy::Original,
-        StrategyArg::Robust => minray::HitStrategy::Robust,
-    });
-    let depth = args.depth.unwrap_or(file.depth);
+    let threads = threads(args);
+    if let Some(note) = job.guard((args.real, args.math), format, threads, args.yes)? {
+        eprintln!("cardray: note: {note}");
+    }
     let started = Instant::now();
-    let job = Job::Minray {
-        file: &file,
-        settings: MinraySettings {
-            width,
-            height,
-            depth,
-            variant,
-            hit_strategy: strategy,
-        },
-    };
-    let (_, chosen) = job.to_file((args.real, args.math), &args.output, format, threads(args))?;
+    let (_, chosen) = job.to_file((args.real, args.math), &args.output, format, threads)?;
     let Built::Minray(chosen) = chosen else {
         return Err("internal error: a minray render did not name its hit strategy".to_owned());
     };
@@ -285,6 +319,80 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
             started.elapsed().as_secs_f64()
         );
     }
+    Ok(())
+}
+
+/// A minray scene's job with the command line's overrides.
+fn minray_job<'a>(args: &RenderArgs, file: &'a SceneFile) -> Job<'a> {
+    let (width, height) = match (args.size, args.width, args.height) {
+        (Some(n), _, _) => (n, n),
+        (None, Some(w), Some(h)) => (w, h),
+        _ => (file.width, file.height),
+    };
+    Job::Minray {
+        file,
+        settings: MinraySettings {
+            width,
+            height,
+            depth: args.depth.unwrap_or(file.depth),
+            variant: args
+                .minray_variant
+                .map_or(file.variant.unwrap_or_default(), VariantArg::variant),
+            hit_strategy: args.hit_strategy.map(|s| match s {
+                StrategyArg::Original => minray::HitStrategy::Original,
+                StrategyArg::Robust => minray::HitStrategy::Robust,
+            }),
+        },
+    }
+}
+
+/// `cardray plan`: the render's cost, a rate measured on a sample of its pixels, and the
+/// bands for `--cores`.
+fn plan_command(args: &PlanArgs) -> Result<(), String> {
+    let r = &args.render;
+    let format = PictureFormat::from_path(&r.output, r.ascii).map_err(|e| e.to_string())?;
+    let any = scene_file::load_any(&r.scene).map_err(|e| e.to_string())?;
+    let (job, what) = match &any {
+        AnyScene::Minray(file) => {
+            render_world::refuse_lecture_options(r)?;
+            let job = minray_job(r, file);
+            let Job::Minray { settings, .. } = job else {
+                unreachable!("minray_job makes a minray job");
+            };
+            let what = format!(
+                "minray, {} constants, depth {}",
+                settings.variant.name(),
+                settings.depth
+            );
+            (job, what)
+        }
+        AnyScene::World(world) => {
+            let job = render_world::job(r, world)?;
+            let Job::World { settings, .. } = job else {
+                unreachable!("render_world::job makes a lecture job");
+            };
+            let what = format!(
+                "phong, {}, depth {}",
+                render_world::describe_sampling(settings.sampling),
+                settings.depth
+            );
+            (job, what)
+        }
+    };
+    let cores = args.cores.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, |n| u32::try_from(n.get()).unwrap_or(1))
+    });
+    let cost = Cost::of(&job, format);
+    let rate = Rate::measure(&job, (r.real, r.math), format)?;
+    let plan = Plan::new(cost, rate, cores);
+    let (width, height) = job.size();
+    println!(
+        "render: {} at {width}x{height} ({what}, {}) to {}",
+        r.scene.display(),
+        formats::describe(r.real, r.math),
+        r.output.display()
+    );
+    print!("{}", plan.report());
     Ok(())
 }
 

@@ -12,9 +12,20 @@ use cardray::{PixelRenderer, RenderError, RenderStats, SceneError, Vec3, minray,
 
 use crate::accel::Choice;
 use crate::formats::{Format, HostReal, InFormat, Maths, with_format};
+use crate::guard::{self, Cost, Rate};
 use crate::output::{AtomicPicture, PictureFormat};
 use crate::parallel::{self, Threads};
-use crate::scene_file::{BuildReport, SceneFile, WorldFile};
+use crate::scene_file::{AnyScene, BuildReport, SceneFile, WorldFile};
+
+/// Every file a loaded scene was read from: the scene and the meshes it names (what no
+/// output may replace, [`crate::output::refuse_output_over_input`]).
+pub fn inputs<'a>(scene: &'a Path, file: &'a AnyScene) -> Vec<&'a Path> {
+    let mut inputs = vec![scene];
+    if let AnyScene::World(world) = file {
+        inputs.extend(world.meshes.iter().map(|m| m.source.as_path()));
+    }
+    inputs
+}
 
 /// A renderer of either kind, in some number format.
 pub type AnyRenderer<'r> = &'r (dyn PixelRenderer + Sync);
@@ -123,6 +134,25 @@ impl Job<'_> {
             Ok((stats, built.clone()))
         })
         .map_err(|e| self.describe(&e))?
+    }
+
+    /// Refuses a render over the cost limits ([`guard::MAX_RAYS`] rays or
+    /// [`guard::MAX_OUTPUT_BYTES`] of output) unless `yes`, before any pixel, with the figures
+    /// and the time at a rate measured on a sample of the picture (taken only then).
+    /// `Ok(Some(note))`: over the limits and going ahead.
+    pub fn guard(
+        &self,
+        number: (Format, Maths),
+        picture: PictureFormat,
+        threads: Threads,
+        yes: bool,
+    ) -> Result<Option<String>, String> {
+        let cost = Cost::of(self, picture);
+        let threads = match threads {
+            Threads::AllCores => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            Threads::Count(n) => n.max(1),
+        };
+        guard::check(&cost, threads, yes, || Rate::measure(self, number, picture))
     }
 
     /// The picture size.

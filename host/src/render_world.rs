@@ -35,13 +35,16 @@ pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> 
         eprintln!("cardray: warning: {line}");
     }
     let threads = super::threads(args);
-    let started = Instant::now();
     let accel = args.accel.unwrap_or(file.accel);
     let job = Job::World {
         file,
         settings,
         accel,
     };
+    if let Some(note) = job.guard((args.real, args.math), format, threads, args.yes)? {
+        eprintln!("cardray: note: {note}");
+    }
+    let started = Instant::now();
     let (stats, built) = job.to_file((args.real, args.math), &args.output, format, threads)?;
     let real = formats::describe(args.real, args.math);
     if !args.quiet {
@@ -106,6 +109,15 @@ pub(crate) fn mesh_warnings(file: &WorldFile) -> Vec<String> {
             )
         })
         .collect()
+}
+
+/// A lecture scene's job with the command line's overrides (`cardray plan`).
+pub(crate) fn job<'a>(args: &RenderArgs, file: &'a WorldFile) -> Result<Job<'a>, String> {
+    Ok(Job::World {
+        file,
+        settings: settings(args, file)?,
+        accel: args.accel.unwrap_or(file.accel),
+    })
 }
 
 /// Refuses the options that only lecture scenes take, for a minray scene.
@@ -221,7 +233,7 @@ fn sampling(args: &RenderArgs, file: whitted::Sampling) -> Result<whitted::Sampl
 }
 
 /// `jittered 4x4`, for the summary line.
-fn describe_sampling(s: whitted::Sampling) -> String {
+pub(crate) fn describe_sampling(s: whitted::Sampling) -> String {
     match s {
         whitted::Sampling::Centre => "centre sampling".to_owned(),
         whitted::Sampling::Regular { n } => format!("regular {n}x{n}"),
