@@ -145,7 +145,14 @@ fn plain(error: &io::Error) -> String {
         None => error.to_string(),
         Some(inner) => match inner.source().and_then(|s| s.downcast_ref::<io::Error>()) {
             Some(cause) => plain(cause),
-            None => inner.to_string(),
+            // tempfile's errors end "{error} at path \"{temporary file}\"".
+            None => {
+                let text = inner.to_string();
+                match text.find(" at path \"") {
+                    Some(end) => text[..end].to_owned(),
+                    None => text,
+                }
+            }
         },
     }
 }
