@@ -423,7 +423,7 @@ enum Encoder<W: Write + 'static> {
         ascii: bool,
     },
     Png {
-        stream: png::StreamWriter<'static, Shared<W>>,
+        stream: Box<png::StreamWriter<'static, Shared<W>>>,
         out: Shared<W>,
     },
 }
@@ -514,7 +514,10 @@ impl<W: Write + 'static> PictureWriter<W> {
                     .write_header()
                     .and_then(|w| w.into_stream_writer_with_size(STREAM_CHUNK as usize))
                     .map_err(png_error)?;
-                Encoder::Png { stream, out }
+                Encoder::Png {
+                    stream: Box::new(stream),
+                    out,
+                }
             }
         };
         Ok(Self {
@@ -538,7 +541,7 @@ impl<W: Write + 'static> PictureWriter<W> {
             Encoder::Ppm { out, .. } => out,
             Encoder::Png { stream, out } => {
                 // Writes the last data chunk; the end chunk follows as the encoder drops.
-                stream.finish().map_err(png_error)?;
+                (*stream).finish().map_err(png_error)?;
                 let state = Arc::try_unwrap(out.0)
                     .map_err(|_| io::Error::other("internal error: the PNG encoder lives on"))?
                     .into_inner()
