@@ -9,6 +9,8 @@
 //!   pictures and other files atomically.
 //! - [`band`] renders and reads band files (rows of a picture rendered apart, on other
 //!   machines), and [`merge`] puts them back together into the whole render's bytes.
+//! - [`guard`] counts what a render costs before it starts; [`plan`] turns that into
+//!   core-hours and bands (`cardray plan`).
 //! - [`obj`] reads Wavefront OBJ meshes (`shape = "mesh"`, `cardray bench-rays`), and
 //!   [`bench_rays`] times camera and shadow rays at one, as the Embree anchor does.
 //! - [`accel`] builds acceleration structures into owned arrays and picks one for `auto`.
@@ -24,10 +26,12 @@ pub mod band;
 pub mod bench_rays;
 pub mod chart;
 pub mod formats;
+pub mod guard;
 pub mod merge;
 pub mod obj;
 pub mod output;
 pub mod parallel;
+pub mod plan;
 pub mod progress;
 pub mod qemu;
 pub mod render;

@@ -9,10 +9,12 @@ use cardray_host::accel::Choice;
 use cardray_host::analyze;
 use cardray_host::bake::SamplingChoice;
 use cardray_host::formats::{self, Format, Maths};
-use cardray_host::output::{PictureFormat, refuse_output_over_input};
+use cardray_host::guard::{Cost, Rate};
+use cardray_host::output::{self, PictureFormat, refuse_output_over_input};
 use cardray_host::parallel::Threads;
-use cardray_host::render::{Built, Job, MinraySettings};
-use cardray_host::scene_file::{self, AnyScene};
+use cardray_host::plan::Plan;
+use cardray_host::render::{self, Built, Job, MinraySettings, Output};
+use cardray_host::scene_file::{self, AnyScene, SceneFile};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 mod render_world;
@@ -42,6 +44,23 @@ enum Command {
     BenchRays(cardray_host::bench_rays::BenchRaysArgs),
     /// Put band files (`cardray render --band I/N`) back together into the whole picture.
     Merge(MergeArgs),
+    /// Plan a big render: rays, core-hours and bands for a number of cores, from a short
+    /// sample of its pixels (takes `render`'s options; writes nothing).
+    #[command(mut_arg("output", |a| a
+        .required(false)
+        .default_value("plan.png")
+        .help("The picture the render would write: its format decides the output's size \
+               and the time to write it (nothing is written)")))]
+    Plan(PlanArgs),
+}
+
+#[derive(Debug, Args)]
+struct PlanArgs {
+    /// Cores to plan for (default: this machine's).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..))]
+    cores: Option<u32>,
+    #[command(flatten)]
+    render: RenderArgs,
 }
 
 #[derive(Debug, Args)]
@@ -155,6 +174,10 @@ struct RenderArgs {
     /// file (`-o part-I.band`) for `cardray merge`.
     #[arg(long, value_name = "I/N")]
     band: Option<cardray_host::band::BandSpec>,
+    /// Render even when over the cost limits (1e10 rays or 4 GB of output); without it such
+    /// a render is refused before it starts, with its figures (see `cardray plan`).
+    #[arg(long)]
+    yes: bool,
 }
 
 #[derive(Debug, Args)]
@@ -212,6 +235,12 @@ enum StrategyArg {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Ctrl-C, a kill or a closed terminal removes the file being written.
+    if let Err(e) = output::remove_unfinished_files_on_signals() {
+        eprintln!(
+            "cardray: warning: no signal handler ({e}): an interrupted run may leave a .partial file"
+        );
+    }
     match cli.command {
         Command::Chart(args) => report(cardray_host::chart::run(&args)),
         Command::Analyze(args) => report(analyze::run(&args)),
@@ -220,6 +249,7 @@ fn main() -> ExitCode {
         Command::Render(args) => report(render_command(&args)),
         Command::Bake(args) => report(bake_command(&args)),
         Command::Merge(args) => report(merge_command(&args)),
+        Command::Plan(args) => report(plan_command(&args)),
     }
 }
 
@@ -237,6 +267,11 @@ fn bake_command(args: &BakeArgs) -> Result<(), String> {
         samples: args.samples,
         seed: args.seed,
     };
+    // The meshes a scene reads are inputs too (bake_file checks the scene itself).
+    if let Ok(any) = scene_file::load_any(&args.scene) {
+        refuse_output_over_input(&[&args.output], &render::inputs(&args.scene, &any))
+            .map_err(|e| e.to_string())?;
+    }
     cardray_host::bake::bake_file(&args.scene, &args.output, &choices)
 }
 
@@ -254,40 +289,34 @@ fn report(result: Result<(), String>) -> ExitCode {
 fn render_command(args: &RenderArgs) -> Result<(), String> {
     cardray_host::progress::show_on_terminal(!args.quiet);
     refuse_output_over_input(&[&args.output], &[&args.scene]).map_err(|e| e.to_string())?;
-    let file = match scene_file::load_any(&args.scene).map_err(|e| e.to_string())? {
+    let any = scene_file::load_any(&args.scene).map_err(|e| e.to_string())?;
+    refuse_output_over_input(&[&args.output], &render::inputs(&args.scene, &any))
+        .map_err(|e| e.to_string())?;
+    let file = match any {
         AnyScene::Minray(file) => file,
         AnyScene::World(world) => return render_world::render(args, &world),
     };
     render_world::refuse_lecture_options(args)?;
     let format = output_format(args)?;
-    let (width, height) = match (args.size, args.width, args.height) {
-        (Some(n), _, _) => (n, n),
-        (None, Some(w), Some(h)) => (w, h),
-        _ => (file.width, file.height),
-    };
-    let variant = args
-        .minray_variant
-        .map_or(file.variant.unwrap_or_default(), VariantArg::variant);
-    let strategy = args.hit_strategy.map(|s| match s {
-        StrategyArg::Original => minray::HitStrategy::Original,
-        StrategyArg::Robust => minray::HitStrategy::Robust,
-    });
-    let depth = args.depth.unwrap_or(file.depth);
-    let started = Instant::now();
+    let settings = minray_settings(args, &file);
+    let MinraySettings {
+        width,
+        height,
+        depth,
+        variant,
+        hit_strategy: strategy,
+    } = settings;
     let job = Job::Minray {
         file: &file,
-        settings: MinraySettings {
-            width,
-            height,
-            depth,
-            variant,
-            hit_strategy: strategy,
-        },
+        settings,
     };
+    let threads = threads(args);
+    guard(args, &job, format, threads)?;
+    let started = Instant::now();
     let Some(format) = format else {
         return render_band(args, &job);
     };
-    let (_, chosen) = job.to_file((args.real, args.math), &args.output, format, threads(args))?;
+    let (_, chosen) = job.to_file((args.real, args.math), &args.output, format, threads)?;
     let Built::Minray(chosen) = chosen else {
         return Err("internal error: a minray render did not name its hit strategy".to_owned());
     };
@@ -311,6 +340,96 @@ fn render_command(args: &RenderArgs) -> Result<(), String> {
             chosen.name(),
             started.elapsed().as_secs_f64()
         );
+    }
+    Ok(())
+}
+
+/// A minray scene's settings with the command line's overrides.
+fn minray_settings(args: &RenderArgs, file: &SceneFile) -> MinraySettings {
+    let (width, height) = match (args.size, args.width, args.height) {
+        (Some(n), _, _) => (n, n),
+        (None, Some(w), Some(h)) => (w, h),
+        _ => (file.width, file.height),
+    };
+    MinraySettings {
+        width,
+        height,
+        depth: args.depth.unwrap_or(file.depth),
+        variant: args
+            .minray_variant
+            .map_or(file.variant.unwrap_or_default(), VariantArg::variant),
+        hit_strategy: args.hit_strategy.map(|s| match s {
+            StrategyArg::Original => minray::HitStrategy::Original,
+            StrategyArg::Robust => minray::HitStrategy::Robust,
+        }),
+    }
+}
+
+/// `cardray plan`: the render's cost, a rate measured on a sample of its pixels, and the
+/// bands for `--cores`.
+fn plan_command(args: &PlanArgs) -> Result<(), String> {
+    let r = &args.render;
+    let format = PictureFormat::from_path(&r.output, r.ascii).map_err(|e| e.to_string())?;
+    let any = scene_file::load_any(&r.scene).map_err(|e| e.to_string())?;
+    if r.band.is_some() {
+        return Err("--band applies to cardray render; the plan is of the whole picture and \
+                    says how many bands to split it into"
+            .to_owned());
+    }
+    let (job, what) = match &any {
+        AnyScene::Minray(file) => {
+            render_world::refuse_lecture_options(r)?;
+            let settings = minray_settings(r, file);
+            let what = format!(
+                "minray, {} constants, depth {}",
+                settings.variant.name(),
+                settings.depth
+            );
+            (Job::Minray { file, settings }, what)
+        }
+        AnyScene::World(world) => {
+            let settings = render_world::settings(r, world)?;
+            let what = format!(
+                "phong, {}, depth {}",
+                render_world::describe_sampling(settings.sampling),
+                settings.depth
+            );
+            let accel = r.accel.unwrap_or(world.accel);
+            (Job::World { file: world, settings, accel }, what)
+        }
+    };
+    let cores = args.cores.unwrap_or_else(|| {
+        std::thread::available_parallelism().map_or(1, |n| u32::try_from(n.get()).unwrap_or(1))
+    });
+    let cost = Cost::of(&job, format);
+    let rate = Rate::measure(&job, (r.real, r.math), format)?;
+    let plan = Plan::new(cost, rate, cores);
+    let (width, height) = job.size();
+    println!(
+        "render: {} at {width}x{height} ({what}, {}) to {}",
+        r.scene.display(),
+        formats::describe(r.real, r.math),
+        r.output.display()
+    );
+    print!("{}", plan.report());
+    Ok(())
+}
+
+/// The cost guard before a render or a band of it: refused over the limits without
+/// `--yes`, a note with the figures with it.
+fn guard(
+    args: &RenderArgs,
+    job: &Job<'_>,
+    format: Option<PictureFormat>,
+    threads: Threads,
+) -> Result<(), String> {
+    let output = match (format, args.band) {
+        (Some(picture), _) => Output::Picture(picture),
+        (None, Some(band)) => Output::Band(band),
+        (None, None) => return Err("internal error: neither a picture nor a band".to_owned()),
+    };
+    if let Some(note) = job.guard((args.real, args.math), output, threads, args.yes)? {
+        eprintln!("cardray: note: {note}");
     }
     Ok(())
 }

@@ -11,10 +11,22 @@ use std::path::Path;
 use cardray::{PixelRenderer, RenderError, RenderStats, SceneError, Vec3, minray, whitted};
 
 use crate::accel::Choice;
+use crate::band::BandSpec;
 use crate::formats::{Format, HostReal, InFormat, Maths, with_format};
+use crate::guard::{self, Cost, Rate};
 use crate::output::{AtomicPicture, PictureFormat};
 use crate::parallel::{self, Threads};
-use crate::scene_file::{BuildReport, SceneFile, WorldFile};
+use crate::scene_file::{AnyScene, BuildReport, SceneFile, WorldFile};
+
+/// Every file a loaded scene was read from: the scene and the meshes it names (what no
+/// output may replace, [`crate::output::refuse_output_over_input`]).
+pub fn inputs<'a>(scene: &'a Path, file: &'a AnyScene) -> Vec<&'a Path> {
+    let mut inputs = vec![scene];
+    if let AnyScene::World(world) = file {
+        inputs.extend(world.meshes.iter().map(|m| m.source.as_path()));
+    }
+    inputs
+}
 
 /// A renderer of either kind, in some number format.
 pub type AnyRenderer<'r> = &'r (dyn PixelRenderer + Sync);
@@ -48,6 +60,18 @@ pub enum Built {
     /// A lecture scene and the structures built over it.
     World(BuildReport),
 }
+
+/// What a render writes: a whole picture, or one band of it for `cardray merge`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Output {
+    /// The whole picture, in this format.
+    Picture(PictureFormat),
+    /// Rows `I*H/N .. (I+1)*H/N` into a band file.
+    Band(BandSpec),
+}
+
+/// A band file holds its rows as raw RGB, as a binary PPM does.
+const BAND_PIXELS: PictureFormat = PictureFormat::Ppm { ascii: false };
 
 /// [`minray::Settings`] with the hit strategy left to the number format when `None`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -123,6 +147,26 @@ impl Job<'_> {
             Ok((stats, built.clone()))
         })
         .map_err(|e| self.describe(&e))?
+    }
+
+    /// Refuses a render over the cost limits ([`guard::MAX_RAYS`] rays or
+    /// [`guard::MAX_OUTPUT_BYTES`] of output) unless `yes`, before any pixel, with the figures
+    /// and the time at a rate measured on a sample of the picture (taken only then).
+    /// `Ok(Some(note))`: over the limits and going ahead.
+    pub fn guard(
+        &self,
+        number: (Format, Maths),
+        output: Output,
+        threads: Threads,
+        yes: bool,
+    ) -> Result<Option<String>, String> {
+        let (cost, picture) = match output {
+            Output::Picture(picture) => (Cost::of(self, picture), picture),
+            Output::Band(band) => (Cost::of_band(self, band), BAND_PIXELS),
+        };
+        guard::check(&cost, threads.count(), yes, || {
+            Rate::measure(self, number, picture)
+        })
     }
 
     /// The picture size.

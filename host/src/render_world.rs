@@ -29,18 +29,19 @@ pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> 
         }
     }
     let format = super::output_format(args)?;
-    let settings = settings(args, file)?;
     for line in mesh_warnings(file) {
         eprintln!("cardray: warning: {line}");
     }
     let threads = super::threads(args);
-    let started = Instant::now();
+    let settings = settings(args, file)?;
     let accel = args.accel.unwrap_or(file.accel);
     let job = Job::World {
         file,
         settings,
         accel,
     };
+    super::guard(args, &job, format, threads)?;
+    let started = Instant::now();
     let Some(format) = format else {
         return super::render_band(args, &job);
     };
@@ -144,7 +145,7 @@ pub(crate) fn refuse_lecture_options(args: &RenderArgs) -> Result<(), String> {
 }
 
 /// The file's settings with the command line's overrides.
-fn settings(args: &RenderArgs, file: &WorldFile) -> Result<whitted::Settings, String> {
+pub(crate) fn settings(args: &RenderArgs, file: &WorldFile) -> Result<whitted::Settings, String> {
     let mut s = file.settings;
     match (args.size, args.width, args.height) {
         (Some(n), _, _) => (s.width, s.height) = (n, n),
@@ -223,7 +224,7 @@ fn sampling(args: &RenderArgs, file: whitted::Sampling) -> Result<whitted::Sampl
 }
 
 /// `jittered 4x4`, for the summary line.
-fn describe_sampling(s: whitted::Sampling) -> String {
+pub(crate) fn describe_sampling(s: whitted::Sampling) -> String {
     match s {
         whitted::Sampling::Centre => "centre sampling".to_owned(),
         whitted::Sampling::Regular { n } => format!("regular {n}x{n}"),
