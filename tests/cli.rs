@@ -407,18 +407,6 @@ fn every_example_scene_bakes_to_a_generated_rust_file() {
             "--size",
             "16",
         ]);
-        let text = std::fs::read_to_string(scene).unwrap();
-        if text.contains("shape = \"mesh\"") {
-            // Not yet: refused with the object's line, and no file written.
-            assert!(!out.status.success(), "{}", scene.display());
-            assert!(
-                stderr(&out).contains("meshes cannot be baked yet"),
-                "{}",
-                stderr(&out)
-            );
-            assert!(!out_rs.exists());
-            continue;
-        }
         assert!(
             out.status.success(),
             "{}: {}",
@@ -434,6 +422,13 @@ fn every_example_scene_bakes_to_a_generated_rust_file() {
         assert!(source.contains("pub const WIDTH: u32 = 16;"), "{source}");
         assert!(source.contains("pub fn renderer() -> Result<BakedRenderer"));
         let lecture = source.contains("cardray::whitted::Renderer::new(&WORLD, &SETTINGS)");
+        if std::fs::read_to_string(scene)
+            .unwrap()
+            .contains("shape = \"mesh\"")
+        {
+            // A mesh bakes with its triangles and its structure as statics.
+            assert!(source.contains("_TRIANGLES"), "{}", scene.display());
+        }
         let minray = source.contains("cardray::minray::Renderer::with_focal_length(&SCENE");
         assert!(lecture != minray, "{}: one renderer", scene.display());
         baked += 1;

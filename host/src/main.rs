@@ -372,9 +372,11 @@ fn plan_command(args: &PlanArgs) -> Result<(), String> {
     let format = PictureFormat::from_path(&r.output, r.ascii).map_err(|e| e.to_string())?;
     let any = scene_file::load_any(&r.scene).map_err(|e| e.to_string())?;
     if r.band.is_some() {
-        return Err("--band applies to cardray render; the plan is of the whole picture and \
+        return Err(
+            "--band applies to cardray render; the plan is of the whole picture and \
                     says how many bands to split it into"
-            .to_owned());
+                .to_owned(),
+        );
     }
     let (job, what) = match &any {
         AnyScene::Minray(file) => {
@@ -395,7 +397,14 @@ fn plan_command(args: &PlanArgs) -> Result<(), String> {
                 settings.depth
             );
             let accel = r.accel.unwrap_or(world.accel);
-            (Job::World { file: world, settings, accel }, what)
+            (
+                Job::World {
+                    file: world,
+                    settings,
+                    accel,
+                },
+                what,
+            )
         }
     };
     let cores = args.cores.unwrap_or_else(|| {

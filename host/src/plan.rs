@@ -6,9 +6,9 @@
 //! band `I` of `N` is rows `I*H/N .. (I+1)*H/N` ([`BandSpec::rows`], the split
 //! `cardray render --band I/N` uses). docs/scale.md works Parker's Cornell box through.
 
-use std::fmt::Write as _;
 use crate::band::BandSpec;
 use crate::guard::{self, Cost, Rate};
+use std::fmt::Write as _;
 
 /// Longest a band should take on one core: a band that fails costs at most this to redo,
 /// and a scheduler can fill idle cores with short tasks.
