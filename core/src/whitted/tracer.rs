@@ -290,9 +290,12 @@ impl<'w, R: Real> Tracer<'w, R> {
         let phong = |l: Vec3<R>| -> Vec3<R> {
             let n_dot_l = n.dot(l);
             let r = l.add_scaled(-(n_dot_l + n_dot_l), n);
+            // A cosine is at most 1, but unit vectors rounded in fixed point are up to
+            // about 1e-3 too long in Q16.16, and a high power of 1.001 overflows.
             let r_dot_e = r.dot(d);
             let highlight = if r_dot_e > R::ZERO && m.specular > R::ZERO {
-                m.specular * powi(r_dot_e, m.shininess)
+                let cosine = if r_dot_e > R::ONE { R::ONE } else { r_dot_e };
+                m.specular * powi(cosine, m.shininess)
             } else {
                 R::ZERO
             };

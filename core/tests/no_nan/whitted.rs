@@ -430,12 +430,11 @@ fn aimed(primitive: Primitive, case: &Case) -> Option<Aimed> {
     })
 }
 
-/// The highlight exponent of the sharp material in the default tests. With 100,000 a
-/// Q16.16 pixel saturates to infinity: a light direction normalised as `v * (1 / |v|)` is
-/// up to about 1e-3 longer than 1 at distances near 100, `R.E` then exceeds 1, and its
-/// 100,000th power overflows (`whitted_sharp_highlight`, ignored until the tracer keeps it
-/// at most 1).
-const SHARP: u32 = 1000;
+/// The highlight exponent of the sharp material. It once made a Q16.16 pixel infinite: a
+/// light direction normalised as `v * (1 / |v|)` is up to about 1e-3 longer than 1 at
+/// distances near 100, `R.E` then exceeded 1, and its 100,000th power overflowed; the
+/// tracer now keeps the cosine at most 1 (`whitted_sharp_highlight`).
+const SHARP: u32 = 100_000;
 
 fn material<R: Real>(k: usize, sharp: u32) -> whitted::Material<R> {
     let grey = Vec3::from_f64(Vec3::new(0.7, 0.6, 0.5));
@@ -625,12 +624,11 @@ fn every_format(primitive: Primitive, rays: u64) {
     sweep::<Q32_32>(primitive, SHARP, rays);
 }
 
-/// A known failure (see [`SHARP`]), the case the sweep shrank to: a capped unit cylinder,
+/// The failure the sweep found (see [`SHARP`]), shrunk: a capped unit cylinder,
 /// a ray along its side 0.1 inside it from 100 away, shininess 100,000 under a rectangle
-/// light: the Q16.16 centre pixel is infinite (f64 is finite). Ignored until the tracer
-/// keeps `R.E` at most 1.
+/// light: the Q16.16 centre pixel was infinite (f64 was finite) until the tracer kept
+/// `R.E` at most 1.
 #[test]
-#[ignore = "known failure: Q16.16 highlight overflow, see SHARP"]
 fn whitted_sharp_highlight() {
     let case = Case {
         form: 2,
@@ -653,7 +651,7 @@ fn whitted_sharp_highlight() {
         depth: 1,
         sampling: 0,
     };
-    for sharp in [SHARP, 100_000] {
+    for sharp in [1000, SHARP] {
         let f64_result = check::<f64>(Primitive::Cylinder, sharp, case.clone());
         assert!(
             matches!(f64_result, Ok(Outcome::Traced(_))),
