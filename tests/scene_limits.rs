@@ -296,6 +296,31 @@ fn a_finite_number_a_format_cannot_hold_is_named_with_the_range() {
         "m.toml:4: sphere 1, radius: 1e39 does not fit f32 (±3.4e38), Q32.32 (±2.1e9) or \
          Q16.16 (±32768)"
     );
+    // A radius f32 holds whose square it does not: the sphere would vanish in f32 alone.
+    let file = parse_toml(
+        Path::new("m.toml"),
+        "[[sphere]]\ncentre = [0, 6, 0.5]\ncolour = [1, 1, 1]\nradius = 1e20\nkd = 1\n",
+    )
+    .unwrap();
+    let job = cardray_host::render::Job::Minray {
+        file: &file,
+        settings: MinraySettings {
+            width: 4,
+            height: 4,
+            depth: 3,
+            variant: cardray::minray::Variant::Listing,
+            hit_strategy: None,
+        },
+    };
+    assert!(
+        job.with_renderer(Format::F64, Maths::Exact, |_, _| ())
+            .is_ok()
+    );
+    assert_eq!(
+        refusal(&job, Format::F32),
+        "m.toml:4: sphere 1, radius: 1e20 is too large: the square of its radius overflows \
+         f32, so every ray would miss the sphere"
+    );
     let file = parse_world_toml(Path::new("w.toml"), &format!("{HEAD}radius = 1e39\n")).unwrap();
     assert_eq!(
         refusal(&world_job(&file), Format::F32),

@@ -49,6 +49,15 @@ pub enum SceneError {
         /// The radius given.
         radius: f64,
     },
+    /// A sphere's radius squared overflows the number format, so every ray would miss it.
+    RadiusTooLarge {
+        /// The number format's name.
+        format: &'static str,
+        /// Index of the sphere in the scene.
+        sphere: usize,
+        /// The radius given.
+        radius: f64,
+    },
     /// A transparent sphere (`kt != 0`) has an index of refraction that is not positive.
     RefractiveIndex {
         /// Index of the sphere in the scene.
@@ -185,6 +194,16 @@ impl fmt::Display for SceneError {
                 material + 1
             ),
             Self::Sampling(reason) => write!(f, "sampling: {reason}"),
+            Self::RadiusTooLarge {
+                format,
+                sphere,
+                radius,
+            } => write!(
+                f,
+                "sphere {}: radius {radius:e} is too large: its square overflows {format}, so \
+                 every ray would miss the sphere",
+                sphere + 1
+            ),
             Self::LightTooBright { format } => write!(
                 f,
                 "lights: the ambient colour plus every sphere's kl times its colour \

@@ -182,6 +182,14 @@ fn validate_sphere<R: Real>(index: usize, s: &Sphere<R>) -> Result<(), SceneErro
             radius: s.radius.to_f64(),
         });
     }
+    // The hit test squares the radius: an overflow would make the sphere vanish unseen.
+    if !(s.radius * s.radius).is_finite() {
+        return Err(SceneError::RadiusTooLarge {
+            format: R::NAME,
+            sphere: index,
+            radius: s.radius.to_f64(),
+        });
+    }
     if m.transmission != R::ZERO && m.refractive_index <= R::ZERO {
         return Err(SceneError::RefractiveIndex {
             sphere: index,

@@ -184,6 +184,19 @@ impl SceneFile {
                     )
                 }
             }
+            SceneError::RadiusTooLarge {
+                format,
+                sphere,
+                radius,
+            } => (
+                self.sphere_line(sphere, 6),
+                format!(
+                    "sphere {}, radius: {} is too large: the square of its radius overflows \
+                     {format}, so every ray would miss the sphere",
+                    sphere + 1,
+                    short_number(radius)
+                ),
+            ),
             SceneError::NegativeRadius { sphere, radius } => (
                 self.sphere_line(sphere, 6),
                 format!("sphere {}, radius: {radius} is negative", sphere + 1),
@@ -229,30 +242,21 @@ impl SceneFile {
         if let Err(e) = minray::Renderer::<f64>::new(&self.scene(), &settings) {
             return Err(self.locate(&e));
         }
-        // The hit test squares the radius and the centre's distance from the eye (the
-        // origin); an overflow makes every ray miss, so the sphere would vanish unseen.
+        // The hit test squares the centre's distance from the eye (the origin; the core
+        // checks the radius): an overflow makes every ray miss, so the sphere would vanish.
         for (i, s) in self.spheres.iter().enumerate() {
-            let (field, what) = if !(s.radius * s.radius).is_finite() {
-                (6, "radius")
-            } else if !s.centre.dot(s.centre).is_finite() {
-                (0, "distance from the eye")
-            } else {
+            if s.centre.dot(s.centre).is_finite() {
                 continue;
-            };
-            let value = if field == 6 {
-                short_number(s.radius)
-            } else {
-                // The distance without overflowing on the way.
-                short_number(s.centre.x.hypot(s.centre.y).hypot(s.centre.z))
-            };
+            }
+            // The distance without overflowing on the way.
+            let value = short_number(s.centre.x.hypot(s.centre.y).hypot(s.centre.z));
             return Err(SceneFileError {
                 path: self.path.clone(),
-                line: self.sphere_line(i, field),
+                line: self.sphere_line(i, 0),
                 message: format!(
-                    "sphere {}, {}: {value} is too large: the square of its {what} overflows \
-                     f64, so every ray would miss the sphere",
+                    "sphere {}, centre: {value} is too large: the square of its distance from \
+                     the eye overflows f64, so every ray would miss the sphere",
                     i + 1,
-                    if field == 6 { "radius" } else { "centre" },
                 ),
             });
         }
