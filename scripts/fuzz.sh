@@ -21,9 +21,8 @@ esac
 
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 FUZZ="$ROOT/fuzz"
-# Every target, in the order they run. The fifth, `band` (`cardray merge`'s band files,
-# host/src/band.rs), joins this list once its reader exists, with a case in seed_corpus.
-ALL_TARGETS=(minray_header minray_toml world_toml obj)
+# Every target, in the order they run.
+ALL_TARGETS=(minray_header minray_toml world_toml obj band)
 read -r -a RUN_TARGETS <<<"${TARGETS:-${ALL_TARGETS[*]}}"
 SANITIZER="${FUZZ_SANITIZER:-none}"
 read -r -a EXTRA <<<"${FUZZ_ARGS:-}"
@@ -63,6 +62,13 @@ seed_corpus() {
          /^f /{ok=1; for (i = 2; i <= NF; i++) {split($i, a, "/"); if (a[1] > 60) ok=0}
                if (ok) print; next}
          /^#/{print}' "$ROOT/examples/models/bunny.obj" >"$dir/bunny-head.obj"
+    ;;
+  band)
+    # Bands of two small renders, one of each renderer (rendered by this checkout's cardray).
+    (cd "$ROOT" && cargo run --release -q -p cardray-host --bin cardray -- render \
+      examples/scenes/minray.h --size 6 --band 1/3 -o "$dir/minray-1of3.band" -q &&
+      cargo run --release -q -p cardray-host --bin cardray -- render \
+      examples/scenes/cornell.toml --size 4 --band 0/2 -o "$dir/cornell-0of2.band" -q)
     ;;
   *)
     echo "no seeds for target $target" >&2
