@@ -201,7 +201,11 @@ impl<'a, R: Real> Bvh<'a, R> {
                     return ControlFlow::Continue(());
                 }
                 sp -= 1;
-                let (next, enter) = stack[sp];
+                // (`get`: the bound is not visible to the optimiser in every inlining, and
+                // firmware built with `panic-never` must not link a panic.)
+                let Some(&(next, enter)) = stack.get(sp) else {
+                    return ControlFlow::Continue(());
+                };
                 if !(enter > cull) {
                     at = next;
                     break;
@@ -256,7 +260,9 @@ fn depth<R>(nodes: &[BvhNode<R>]) -> usize {
         if visits > nodes.len() {
             return MAX_STACK + 1;
         }
-        let (k, d) = stack[sp];
+        let Some(&(k, d)) = stack.get(sp) else {
+            return MAX_STACK + 1;
+        };
         deepest = deepest.max(d);
         let Some(n) = nodes.get(k) else { continue };
         if n.count == 0 {

@@ -48,7 +48,7 @@ fn run() -> ! {
         Some(out) => out,
         None => fail(b"no semihosting stdout"),
     };
-    if write_header(&mut out).is_err() {
+    if out.write(header().as_bytes()).is_err() {
         fail(b"writing the PPM header failed");
     }
 
@@ -83,16 +83,18 @@ fn run() -> ! {
     board::exit(0)
 }
 
-/// The PPM header. Its own frame: the line buffer is off the stack while the rows render.
+/// The PPM header, made in its own frame. (Written in `run`, which holds the stdout it
+/// opened: written through a `&mut` to it, semihosting's check that its descriptor is not
+/// -1 could not be proved, and the panic-never build fails to link.)
 #[inline(never)]
-fn write_header(out: &mut console::Stdout) -> Result<(), ()> {
+fn header() -> console::Line {
     let mut header = console::Line::new();
     header.text(b"P6\n");
     header.number(u64::from(WIDTH));
     header.text(b" ");
     header.number(u64::from(HEIGHT));
     header.text(b"\n255\n");
-    out.write(header.as_bytes())
+    header
 }
 
 /// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer).
