@@ -266,6 +266,20 @@ fn refusal(job: &cardray_host::render::Job<'_>, format: Format) -> String {
     }
 }
 
+/// A 4 x 4 render of a minray scene at depth 3 with the listing's constants.
+fn minray_job(file: &cardray_host::scene_file::SceneFile) -> cardray_host::render::Job<'_> {
+    cardray_host::render::Job::Minray {
+        file,
+        settings: MinraySettings {
+            width: 4,
+            height: 4,
+            depth: 3,
+            variant: cardray::minray::Variant::Listing,
+            hit_strategy: None,
+        },
+    }
+}
+
 fn world_job(file: &cardray_host::scene_file::WorldFile) -> cardray_host::render::Job<'_> {
     cardray_host::render::Job::World {
         file,
@@ -281,16 +295,7 @@ fn a_finite_number_a_format_cannot_hold_is_named_with_the_range() {
         "[[sphere]]\ncentre = [0, 6, 0.5]\ncolour = [1, 1, 1]\nradius = 1e39\nkd = 1\n",
     )
     .unwrap();
-    let job = cardray_host::render::Job::Minray {
-        file: &file,
-        settings: MinraySettings {
-            width: 4,
-            height: 4,
-            depth: 3,
-            variant: cardray::minray::Variant::Listing,
-            hit_strategy: None,
-        },
-    };
+    let job = minray_job(&file);
     assert_eq!(
         refusal(&job, Format::F32),
         "m.toml:4: sphere 1, radius: 1e39 does not fit f32 (±3.4e38), Q32.32 (±2.1e9) or \
@@ -302,16 +307,7 @@ fn a_finite_number_a_format_cannot_hold_is_named_with_the_range() {
         "[[sphere]]\ncentre = [0, 6, 0.5]\ncolour = [1, 1, 1]\nradius = 1e20\nkd = 1\n",
     )
     .unwrap();
-    let job = cardray_host::render::Job::Minray {
-        file: &file,
-        settings: MinraySettings {
-            width: 4,
-            height: 4,
-            depth: 3,
-            variant: cardray::minray::Variant::Listing,
-            hit_strategy: None,
-        },
-    };
+    let job = minray_job(&file);
     assert!(
         job.with_renderer(Format::F64, Maths::Exact, |_, _| ())
             .is_ok()
