@@ -3,30 +3,9 @@
 //! its message and no output file.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn cardray(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cardray"))
-        .args(args)
-        .output()
-        .expect("running cardray")
-}
-
-fn scene(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples/scenes")
-        .join(name)
-        .display()
-        .to_string()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("utf-8 temp path")
-}
+mod support;
+use support::{cardray, example, s, stderr};
 
 /// Runs cardray and insists it succeeds.
 fn ok(args: &[&str]) {
@@ -85,7 +64,7 @@ fn merges_are_the_whole_render(scene: &str, flags: &[&str], height: u32) {
 fn minray_bands_merge_into_the_whole_render() {
     // Not square, so rows and columns cannot be confused; two threads a band.
     merges_are_the_whole_render(
-        &scene("minray.h"),
+        &example("minray.h"),
         &["--width", "23", "--height", "17", "--threads", "2"],
         17,
     );
@@ -103,14 +82,14 @@ fn minray_bands_in_f32_and_the_card_s_constants() {
         "--hit-strategy",
         "original",
     ];
-    merges_are_the_whole_render(&scene("minray.h"), &flags, 16);
+    merges_are_the_whole_render(&example("minray.h"), &flags, 16);
 }
 
 #[test]
 fn sampled_lecture_bands_merge_into_the_whole_render() {
     // The Cornell box's own jittered 4 x 4 and area light: per-pixel random streams.
     merges_are_the_whole_render(
-        &scene("cornell.toml"),
+        &example("cornell.toml"),
         &["--width", "19", "--height", "14", "--threads", "3"],
         14,
     );
@@ -120,7 +99,7 @@ fn sampled_lecture_bands_merge_into_the_whole_render() {
 fn parts_of_other_renders_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let cornell = scene("cornell.toml");
+    let cornell = example("cornell.toml");
     let flags = ["--size", "12", "--samples", "2"];
     let parts = bands(d, &cornell, &flags, 3);
     let out = d.join("out.png");
@@ -234,7 +213,7 @@ fn parts_of_other_renders_are_refused() {
 fn damaged_files_are_refused() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let minray = scene("minray.h");
+    let minray = example("minray.h");
     let parts = bands(d, &minray, &["--size", "10"], 2);
     let out = d.join("out.ppm");
     let merge = |second: &Path, message: &str| {
@@ -287,7 +266,7 @@ fn damaged_files_are_refused() {
 fn band_arguments_are_checked() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let minray = scene("minray.h");
+    let minray = example("minray.h");
     let band = d.join("part.band");
     let ppm = d.join("part.ppm");
     refused(

@@ -3,29 +3,12 @@
 //! with the counts and the rate they come from.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
 use cardray_host::band::BandSpec;
 use cardray_host::plan::{BAND_CORE_SECONDS, band_count};
 
-fn cardray(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cardray"))
-        .args(args)
-        .output()
-        .expect("running cardray")
-}
-
-fn example(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples/scenes")
-        .join(name)
-        .display()
-        .to_string()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+mod support;
+use support::{cardray, example, stderr};
 
 #[test]
 fn a_huge_picture_or_sampling_is_refused_with_its_figures_and_nothing_written() {

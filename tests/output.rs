@@ -3,31 +3,11 @@
 //! no temporary file left behind by a failure or a signal.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn cardray(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cardray"))
-        .args(args)
-        .output()
-        .expect("running cardray")
-}
-
-fn example(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples/scenes")
-        .join(name)
-        .display()
-        .to_string()
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("utf-8 temp path")
-}
+mod support;
+use support::{cardray, example, s, stderr};
 
 /// The names in `dir`, sorted.
 fn names(dir: &Path) -> Vec<String> {
