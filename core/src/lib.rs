@@ -45,6 +45,7 @@ pub mod error;
 pub mod geom;
 pub mod minray;
 pub mod num;
+pub mod observe;
 pub mod output;
 pub mod pipeline;
 pub mod shapes;

@@ -27,5 +27,5 @@ pub use camera::Camera;
 pub use hit_strategy::HitStrategy;
 pub use renderer::{Renderer, Settings, render};
 pub use scene::{Scene, SphereBuffer};
-pub use sphere::{Material, SPHERE_FIELDS, Sphere};
+pub use sphere::{Material, Roots, SPHERE_FIELDS, Sphere};
 pub use variant::{RootRules, Variant};

@@ -6,6 +6,8 @@ use super::scene::Scene;
 use super::tracer::Tracer;
 use super::variant::Variant;
 use crate::error::{RenderError, SceneError};
+use crate::observe::RayKind;
+use crate::observe::minray::Observer;
 use crate::output::{Rgb8, ScanlineSink};
 use crate::pipeline::{MAX_DEPTH, PixelRenderer, render_rows};
 use crate::{Real, Vec3};
@@ -135,6 +137,15 @@ impl<'s, R: Real> Renderer<'s, R> {
     pub fn pixel(&self, x: u32, y: u32) -> Rgb8 {
         let c = self.radiance(x, y);
         Rgb8::new(c.x.quantise(), c.y.quantise(), c.z.quantise())
+    }
+
+    /// [`Self::radiance`], telling `observer` every step of the pixel's rays (`cardray
+    /// explain`). The camera ray is traced on its own, not in a SIMD packet, and each
+    /// light's shadow ray searches every sphere (to show its nearest): the same value.
+    pub fn observe<O: Observer<R>>(&self, x: u32, y: u32, observer: O) -> Vec3<R> {
+        let dir = self.camera.ray_direction(x, y);
+        let tracer = self.tracer.observed(observer);
+        tracer.follow(RayKind::Camera, self.depth, Vec3::ZERO, dir)
     }
 
     /// Fills `row` (at least the picture width long) with row `y`: the bytes of

@@ -152,18 +152,33 @@ impl<R: Real> Sphere<R> {
         rules: &RootRules<R>,
         strategy: HitStrategy,
     ) -> R {
+        self.minray_roots(origin, dir, rules, strategy)
+            .chosen(rules)
+    }
+
+    /// Both roots [`Self::minray_root`] chooses between, and whether they are real: what
+    /// `explain` shows of the constant set's decision.
+    #[inline]
+    pub fn minray_roots(
+        &self,
+        origin: Vec3<R>,
+        dir: Vec3<R>,
+        rules: &RootRules<R>,
+        strategy: HitStrategy,
+    ) -> Roots<R> {
         let to_centre = self.centre - origin;
         let b = dir.dot(to_centre);
         let r2 = self.radius * self.radius;
-        let (near, far) = match strategy {
+        match strategy {
             HitStrategy::Original => {
                 let disc = b * b - to_centre.dot(to_centre) + r2;
-                let u = if disc > R::ZERO {
-                    disc.sqrt()
-                } else {
-                    rules.no_root
-                };
-                (b - u, b + u)
+                let real = disc > R::ZERO;
+                let u = if real { disc.sqrt() } else { rules.no_root };
+                Roots {
+                    near: b - u,
+                    far: b + u,
+                    real,
+                }
             }
             HitStrategy::Robust => {
                 // The distance from the centre to the ray's line, squared, without b*b - U.U.
@@ -173,22 +188,56 @@ impl<R: Real> Sphere<R> {
                     // Roots of t^2 - 2bt + c = 0: q = b + sign(b) sqrt(disc) and c / q.
                     let root = disc.sqrt();
                     let c = to_centre.dot(to_centre) - r2;
-                    if b >= R::ZERO {
+                    let (near, far) = if b >= R::ZERO {
                         let q = b + root;
                         (c / q, q)
                     } else {
                         let q = b - root;
                         (q, c / q)
+                    };
+                    Roots {
+                        near,
+                        far,
+                        real: true,
                     }
                 } else {
-                    (b - rules.no_root, b + rules.no_root)
+                    Roots {
+                        near: b - rules.no_root,
+                        far: b + rules.no_root,
+                        real: false,
+                    }
                 }
             }
-        };
-        if near > rules.near_root_above {
-            near
+        }
+    }
+}
+
+/// The two roots of a ray against a sphere as minray computes them ([`Sphere::minray_roots`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Roots<R> {
+    /// `b - u`: the near root.
+    pub near: R,
+    /// `b + u`: the far root.
+    pub far: R,
+    /// Whether the quadratic has real roots; if not, `u` is the constant set's "no root"
+    /// value (the listing's sky comes from this case).
+    pub real: bool,
+}
+
+impl<R: Real> Roots<R> {
+    /// Whether the near root is taken: it exceeds the constant set's `near_root_above`.
+    #[inline]
+    pub fn near_taken(&self, rules: &RootRules<R>) -> bool {
+        self.near > rules.near_root_above
+    }
+
+    /// The root minray uses: the near one if it is taken, else the far one.
+    #[inline]
+    pub fn chosen(&self, rules: &RootRules<R>) -> R {
+        if self.near_taken(rules) {
+            self.near
         } else {
-            far
+            self.far
         }
     }
 }

@@ -16,15 +16,19 @@ use super::scene::Scene;
 use super::sphere::Sphere;
 use super::variant::RootRules;
 use crate::geom::offset_point;
+use crate::observe::minray::{Observer, SphereTest, Term};
+use crate::observe::{RayKind, Silent};
 use crate::{Real, Vec3};
 
-/// Traces rays through a minray scene with one constant set and hit strategy.
+/// Traces rays through a minray scene with one constant set and hit strategy, telling
+/// `observer` what it does ([`Silent`] for renders: [`crate::observe`]).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Tracer<'s, R> {
+pub(crate) struct Tracer<'s, R, O = Silent> {
     pub(super) spheres: &'s [Sphere<R>],
     ambient: Vec3<R>,
     pub(super) rules: RootRules<R>,
     pub(super) strategy: HitStrategy,
+    observer: O,
 }
 
 impl<'s, R: Real> Tracer<'s, R> {
@@ -34,6 +38,20 @@ impl<'s, R: Real> Tracer<'s, R> {
             ambient: scene.ambient,
             rules,
             strategy,
+            observer: Silent,
+        }
+    }
+}
+
+impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
+    /// The same tracer, telling `observer`.
+    pub(crate) fn observed<P: Observer<R>>(&self, observer: P) -> Tracer<'s, R, P> {
+        Tracer {
+            spheres: self.spheres,
+            ambient: self.ambient,
+            rules: self.rules,
+            strategy: self.strategy,
+            observer,
         }
     }
 
@@ -47,12 +65,26 @@ impl<'s, R: Real> Tracer<'s, R> {
         let mut tmin = self.rules.initial_tmin;
         for (index, sphere) in self.spheres.iter().enumerate().rev() {
             let u = sphere.minray_root(origin, dir, &self.rules, self.strategy);
+            if O::ACTIVE {
+                let roots = sphere.minray_roots(origin, dir, &self.rules, self.strategy);
+                let accepted = self.rules.accepts(u);
+                let test = SphereTest {
+                    roots,
+                    near_taken: roots.near_taken(&self.rules),
+                    root: u,
+                    accepted,
+                    nearest: accepted && u < tmin,
+                };
+                self.observer.tested(index, &test);
+            }
             if self.rules.accepts(u) && u < tmin {
                 best = Some(index);
                 tmin = u;
             }
         }
-        best.map(|index| (index, tmin))
+        let best = best.map(|index| (index, tmin));
+        self.observer.nearest(best);
+        best
     }
 
     /// Whether `intersect(origin, dir)` would return sphere `target`: minray's shadow test,
@@ -98,6 +130,7 @@ impl<'s, R: Real> Tracer<'s, R> {
     #[inline]
     fn light_at(&self, point: Vec3<R>, normal: Vec3<R>) -> Vec3<R> {
         let mut light = self.ambient;
+        // The packets test shadow rays without telling anyone: only a silent tracer uses them.
         #[cfg(all(
             feature = "simd",
             any(
@@ -106,14 +139,24 @@ impl<'s, R: Real> Tracer<'s, R> {
                 target_feature = "simd128"
             )
         ))]
-        if super::packet::sees(
-            self,
-            point,
-            &[0; super::packet::LIGHTS],
-            &[Vec3::ZERO; super::packet::LIGHTS],
-            0,
-        )
-        .is_some()
+        let silent = self.observed(Silent);
+        #[cfg(all(
+            feature = "simd",
+            any(
+                target_feature = "sse2",
+                target_feature = "neon",
+                target_feature = "simd128"
+            )
+        ))]
+        if !O::ACTIVE
+            && super::packet::sees(
+                &silent,
+                point,
+                &[0; super::packet::LIGHTS],
+                &[Vec3::ZERO; super::packet::LIGHTS],
+                0,
+            )
+            .is_some()
         {
             use super::packet::LIGHTS;
             let (mut targets, mut dirs, mut es, mut count) =
@@ -123,7 +166,7 @@ impl<'s, R: Real> Tracer<'s, R> {
                          es: &[R; LIGHTS],
                          count: usize,
                          light: &mut Vec3<R>| {
-                let seen = super::packet::sees(self, point, targets, dirs, count).unwrap_or(0);
+                let seen = super::packet::sees(&silent, point, targets, dirs, count).unwrap_or(0);
                 for (i, (&l, &e)) in targets.iter().zip(es).enumerate().take(count) {
                     if let Some(lamp) = self.spheres.get(l)
                         && seen >> i & 1 == 1
@@ -165,10 +208,24 @@ impl<'s, R: Real> Tracer<'s, R> {
             }
             let towards = (lamp.centre - point).unit();
             let e = lamp.material.emission * normal.dot(towards);
+            if O::ACTIVE {
+                self.observer.light(l, e);
+                if e > R::ZERO {
+                    // The shadow ray's whole search, to show its nearest sphere (the light
+                    // or the blocker); `sees` gives the same answer (tested below).
+                    self.observer.ray(RayKind::Shadow, 0, point, towards);
+                    self.intersect(point, towards);
+                }
+            }
             if e > R::ZERO && self.sees(l, point, towards) {
                 light = light.add_scaled(e, lamp.colour);
+                self.observer
+                    .shadow(l, true, Vec3::ZERO.add_scaled(e, lamp.colour));
+            } else if e > R::ZERO {
+                self.observer.shadow(l, false, Vec3::ZERO);
             }
         }
+        self.observer.lights(light);
         light
     }
 
@@ -186,6 +243,22 @@ impl<'s, R: Real> Tracer<'s, R> {
         self.shade(level, origin, dir, hit)
     }
 
+    /// [`Self::trace`], told to the observer as a ray of `kind` (what every ray but a
+    /// shadow ray goes through).
+    #[inline(always)]
+    pub(crate) fn follow(
+        &self,
+        kind: RayKind,
+        level: u32,
+        origin: Vec3<R>,
+        dir: Vec3<R>,
+    ) -> Vec3<R> {
+        self.observer.ray(kind, level, origin, dir);
+        let colour = self.trace(level, origin, dir);
+        self.observer.ray_end(colour);
+        colour
+    }
+
     /// The colour `trace(level + 1, origin, dir)` returns, given the ray's nearest hit
     /// (`intersect`'s answer, found here or by a packet of rays: [`super::packet`]).
     #[inline]
@@ -197,6 +270,7 @@ impl<'s, R: Real> Tracer<'s, R> {
         hit: Option<(usize, R)>,
     ) -> Vec3<R> {
         let Some((index, tmin)) = hit else {
+            self.observer.missed(self.ambient);
             return self.ambient;
         };
         let Some(sphere) = self.spheres.get(index) else {
@@ -206,6 +280,7 @@ impl<'s, R: Real> Tracer<'s, R> {
         let glow = Vec3::ZERO.add_scaled(m.emission, sphere.colour);
         if m.diffuse == R::ZERO && m.specular == R::ZERO && m.transmission == R::ZERO {
             // minray's lights: nothing below depends on the hit point (see `inner`).
+            self.observer.glow(index, glow);
             return glow;
         }
         let mut eta = m.refractive_index;
@@ -214,11 +289,13 @@ impl<'s, R: Real> Tracer<'s, R> {
         // outside, so `cos` is negative there and the flip below turns it outward.
         let mut normal = (sphere.centre - point).unit();
         let mut cos = -dir.dot(normal);
-        if cos < R::ZERO {
+        let flipped = cos < R::ZERO;
+        if flipped {
             normal = normal.negated();
             eta = R::ONE / eta;
             cos = -cos;
         }
+        self.observer.hit(point, normal, flipped, cos, eta);
         // Where secondary rays start: the hit point itself (the original) or the point moved
         // a few ULPs off the surface, to the side each ray leaves from (robust).
         let leave = |side: Vec3<R>| match self.strategy {
@@ -230,22 +307,28 @@ impl<'s, R: Real> Tracer<'s, R> {
         // A surface with kd = 0 (a pure mirror or glass) adds kd * light = +-0 to a sum that
         // is not -0, which changes nothing: its shadow rays are not traced. (`light` is finite:
         // Scene::validate bounds the sum; see `SceneError::LightTooBright`.)
+        self.observer.term(Term::Glow, m.emission, sphere.colour);
         let inner = if m.diffuse == R::ZERO {
             glow
         } else {
             let light = self.light_at(outside, normal);
-            glow.add_scaled(m.diffuse, light.filtered_by(sphere.colour))
+            let lit = light.filtered_by(sphere.colour);
+            self.observer.term(Term::Diffuse, m.diffuse, lit);
+            glow.add_scaled(m.diffuse, lit)
         };
         // With no level left, `trace` would return black for both secondary rays, and
         // `x + k * 0` is `x`: they are not made.
         if level == 0 {
+            self.observer.out_of_depth();
             return inner;
         }
         let with_reflection = if m.specular == R::ZERO {
             inner
         } else {
             let reflected = dir.add_scaled(R::from_i32(2) * cos, normal);
-            inner.add_scaled(m.specular, self.trace(level, outside, reflected))
+            let seen = self.follow(RayKind::Reflected, level, outside, reflected);
+            self.observer.term(Term::Reflected, m.specular, seen);
+            inner.add_scaled(m.specular, seen)
         };
         if m.transmission == R::ZERO {
             return with_reflection;
@@ -254,10 +337,14 @@ impl<'s, R: Real> Tracer<'s, R> {
         let e = R::ONE - eta * eta * (R::ONE - cos * cos);
         let refracted = if e > R::ZERO {
             let bend = Vec3::ZERO.add_scaled(eta * cos - e.sqrt(), normal);
-            self.trace(level, leave(normal.negated()), bend.add_scaled(eta, dir))
+            let (from, towards) = (leave(normal.negated()), bend.add_scaled(eta, dir));
+            self.follow(RayKind::Refracted, level, from, towards)
         } else {
+            self.observer.total_internal_reflection(e);
             Vec3::ZERO
         };
+        self.observer
+            .term(Term::Refracted, m.transmission, refracted);
         with_reflection.add_scaled(m.transmission, refracted)
     }
 }

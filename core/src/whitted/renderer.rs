@@ -8,6 +8,8 @@ use super::shadow_cache::Pixel;
 use super::tracer::Tracer;
 use super::world::{Settings, World};
 use crate::error::{RenderError, SceneError};
+use crate::observe::RayKind;
+use crate::observe::whitted::Observer;
 use crate::output::{Rgb8, ScanlineSink};
 use crate::pipeline::{MAX_DEPTH, PixelRenderer, RenderStats, render_rows};
 use crate::shapes::SurfaceHit;
@@ -61,6 +63,20 @@ where
         }
         let found = (self.0)(ray);
         tracer.shade(ray, found, depth, px)
+    }
+}
+
+/// Camera rays traced by a tracer that tells an observer, the samples numbered from 0.
+struct Observed<'w, R, O> {
+    tracer: Tracer<'w, R, O>,
+    next: u32,
+}
+
+impl<'w, R: Real, O: Observer<R>> CameraRay<'w, R> for Observed<'w, R, O> {
+    fn colour(&mut self, _: &Tracer<'w, R>, ray: &Ray<R>, depth: u32, px: &mut Pixel) -> Vec3<R> {
+        self.tracer.observer().sample(self.next);
+        self.next += 1;
+        self.tracer.follow(RayKind::Camera, ray, depth, px)
     }
 }
 
@@ -126,6 +142,17 @@ impl<'w, R: Real> Renderer<'w, R> {
     /// The colour of pixel `(x, y)` before quantisation, and the camera rays it took.
     pub fn radiance(&self, x: u32, y: u32) -> (Vec3<R>, u32) {
         self.radiance_by(x, y, &mut CastRays)
+    }
+
+    /// [`Self::radiance`], telling `observer` every step of every camera sample's rays
+    /// (`cardray explain`). Camera rays are cast (no ID buffer) and an area light's shadow
+    /// rays are traced one by one rather than in SIMD packets: the same value.
+    pub fn observe<O: Observer<R>>(&self, x: u32, y: u32, observer: O) -> (Vec3<R>, u32) {
+        let mut observed = Observed {
+            tracer: self.tracer.observed(observer),
+            next: 0,
+        };
+        self.radiance_by(x, y, &mut observed)
     }
 
     /// Prepares the ID buffer of a frame ([`super::id_buffer`]): `footprints` needs one

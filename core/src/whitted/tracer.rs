@@ -25,14 +25,17 @@ use crate::accel::{self, Accel, BoundingVolume, Structure};
 use crate::geom::Aabb;
 use crate::geom::{offset_point, reflect, refract};
 use crate::num::powi;
+use crate::observe::whitted::{Observer, Phong, Term, Test};
+use crate::observe::{RayKind, Silent};
 #[cfg(feature = "simd")]
 use crate::shapes::Shape;
 use crate::shapes::SurfaceHit;
 use crate::{Ray, Real, Vec3};
 
-/// Traces rays through a [`World`].
+/// Traces rays through a [`World`], telling `observer` what it does ([`Silent`] for
+/// renders: [`crate::observe`]).
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Tracer<'w, R> {
+pub(crate) struct Tracer<'w, R, O = Silent> {
     objects: &'w [Object<'w, R>],
     accel: Accel<'w, R>,
     bounding: &'w [Option<BoundingVolume<R>>],
@@ -49,6 +52,7 @@ pub(crate) struct Tracer<'w, R> {
     /// structures pad theirs ([`accel::padded`]).
     #[cfg(feature = "simd")]
     culls: [Option<BoundingVolume<R>>; CULLED],
+    observer: O,
 }
 
 /// How many objects [`Tracer`] keeps a culling box for (with feature `simd`).
@@ -68,9 +72,29 @@ impl<'w, R: Real> Tracer<'w, R> {
             far: R::from_f64(f64::INFINITY),
             #[cfg(feature = "simd")]
             culls: culls(world.objects),
+            observer: Silent,
         }
     }
 
+    /// The same tracer, telling `observer`.
+    pub(crate) fn observed<O: Observer<R>>(&self, observer: O) -> Tracer<'w, R, O> {
+        Tracer {
+            objects: self.objects,
+            accel: self.accel,
+            bounding: self.bounding,
+            materials: self.materials,
+            lights: self.lights,
+            ambient: self.ambient,
+            background: self.background,
+            far: self.far,
+            #[cfg(feature = "simd")]
+            culls: self.culls,
+            observer,
+        }
+    }
+}
+
+impl<'w, R: Real, O: Observer<R>> Tracer<'w, R, O> {
     /// Whether linear search may skip object `i` for the ray with `0 < t < t_max`.
     #[inline(always)]
     fn culled(&self, i: usize, ray: &Ray<R>, t_max: R) -> bool {
@@ -103,11 +127,15 @@ impl<'w, R: Real> Tracer<'w, R> {
             for (i, object) in self.objects.iter().enumerate() {
                 tally.test();
                 if self.culled(i, ray, t_max) {
+                    self.observer.tested(i, Test::Culled);
                     continue;
                 }
                 if let Some(hit) = object.intersect(ray, R::ZERO, t_max) {
+                    self.observer.tested(i, Test::Hit(hit.t));
                     t_max = hit.t;
                     best = Some((object, hit));
+                } else {
+                    self.observer.tested(i, Test::Miss);
                 }
             }
             return best;
@@ -115,10 +143,14 @@ impl<'w, R: Real> Tracer<'w, R> {
         let objects = self.objects;
         accel::nearest(&self.accel, objects.len(), ray, self.far, |i, t_max| {
             if !self.may_hit(i, ray, t_max) {
+                self.observer.tested(i, Test::Culled);
                 return None;
             }
             tally.test();
-            let hit = objects.get(i)?.intersect(ray, R::ZERO, t_max)?;
+            let hit = objects.get(i)?.intersect(ray, R::ZERO, t_max);
+            self.observer
+                .tested(i, hit.map_or(Test::Miss, |hit| Test::Hit(hit.t)));
+            let hit = hit?;
             Some((hit.t, hit))
         })
         .and_then(|(i, _, hit)| Some((objects.get(i)?, hit)))
@@ -149,6 +181,11 @@ impl<'w, R: Real> Tracer<'w, R> {
         .and_then(|(i, _, hit)| Some((objects.get(i)?, hit)))
     }
 
+    /// The observer.
+    pub(crate) fn observer(&self) -> &O {
+        &self.observer
+    }
+
     /// The objects.
     pub(crate) fn objects(&self) -> &'w [Object<'w, R>] {
         self.objects
@@ -158,17 +195,34 @@ impl<'w, R: Real> Tracer<'w, R> {
     /// first blocker ends it). The last blocker of light `light` is tested first, and a new
     /// one is remembered: the answer is the same in any order ([`super::shadow_cache`]).
     fn occluded(&self, ray: &Ray<R>, t_max: R, light: usize, px: &mut Pixel) -> bool {
+        self.occluder(ray, t_max, light, px).is_some()
+    }
+
+    /// [`Self::occluded`], naming the blocker it found.
+    fn occluder(&self, ray: &Ray<R>, t_max: R, light: usize, px: &mut Pixel) -> Option<usize> {
         let objects = self.objects;
+        let culled = |i: usize| {
+            !self.may_hit(i, ray, t_max) || (self.searches_linearly() && self.culled(i, ray, t_max))
+        };
         let blocks = |i: usize| {
-            self.may_hit(i, ray, t_max)
+            let hit = self.may_hit(i, ray, t_max)
                 && !(self.searches_linearly() && self.culled(i, ray, t_max))
-                && objects.get(i).is_some_and(|o| o.hits(ray, R::ZERO, t_max))
+                && objects.get(i).is_some_and(|o| o.hits(ray, R::ZERO, t_max));
+            if O::ACTIVE {
+                let test = match (hit, culled(i)) {
+                    (true, _) => Test::Blocks,
+                    (false, true) => Test::Culled,
+                    (false, false) => Test::Miss,
+                };
+                self.observer.tested(i, test);
+            }
+            hit
         };
         let last = px.shadows.get(light);
         if let Some(i) = last
             && blocks(i)
         {
-            return true;
+            return Some(i);
         }
         let mut blocker = None;
         let found = if self.searches_linearly() {
@@ -191,7 +245,7 @@ impl<'w, R: Real> Tracer<'w, R> {
         if let Some(i) = blocker {
             px.shadows.set(light, i);
         }
-        found
+        if found { blocker } else { None }
     }
 
     /// Whether every ray tests every object in order, with no bounding volume first: the
@@ -223,6 +277,22 @@ impl<'w, R: Real> Tracer<'w, R> {
         self.shade(ray, self.nearest(ray), depth, px)
     }
 
+    /// [`Self::trace`], told to the observer as a ray of `kind` (what every ray but a
+    /// shadow ray goes through).
+    #[inline(always)]
+    pub(crate) fn follow(
+        &self,
+        kind: RayKind,
+        ray: &Ray<R>,
+        depth: u32,
+        px: &mut Pixel,
+    ) -> Vec3<R> {
+        self.observer.ray(kind, depth, ray);
+        let colour = self.trace(ray, depth, px);
+        self.observer.ray_end(colour);
+        colour
+    }
+
     /// The colour seen along `ray` (`depth >= 1` levels left) given its nearest hit.
     #[inline]
     pub(crate) fn shade(
@@ -232,7 +302,13 @@ impl<'w, R: Real> Tracer<'w, R> {
         depth: u32,
         px: &mut Pixel,
     ) -> Vec3<R> {
+        if O::ACTIVE {
+            let index = |o| self.objects.iter().position(|p| core::ptr::eq(p, o));
+            let nearest = found.and_then(|(o, hit)| Some((index(o)?, hit.t)));
+            self.observer.nearest(nearest);
+        }
         let Some((object, hit)) = found else {
+            self.observer.missed(self.background);
             return self.background;
         };
         let Some(m) = self.materials.get(object.material) else {
@@ -247,16 +323,24 @@ impl<'w, R: Real> Tracer<'w, R> {
             (-hit.normal, -hit.geometric_normal)
         };
         let above = offset_point(point, ng);
+        self.observer.hit(point, n, !entering, object.material);
 
         let mut colour = self.ambient.filtered_by(m.colour) * m.ambient;
+        self.observer.ambient(colour);
         if m.diffuse > R::ZERO || m.specular > R::ZERO {
             for (index, light) in self.lights.iter().enumerate() {
+                self.observer.light(index);
                 colour = colour + self.direct(index, light, above, n, d, m, px);
             }
         }
+        if O::ACTIVE && depth <= 1 && (m.reflection > R::ZERO || m.transmission > R::ZERO) {
+            self.observer.out_of_depth();
+        }
         if depth > 1 && m.reflection > R::ZERO {
             let reflected = Ray::new(above, reflect(d, n));
-            colour = colour.add_scaled(m.reflection, self.trace(&reflected, depth - 1, px));
+            let seen = self.follow(RayKind::Reflected, &reflected, depth - 1, px);
+            self.observer.term(Term::Reflected, m.reflection, seen);
+            colour = colour.add_scaled(m.reflection, seen);
         }
         if depth > 1 && m.transmission > R::ZERO {
             let eta = if entering {
@@ -267,9 +351,14 @@ impl<'w, R: Real> Tracer<'w, R> {
             let bent = match refract(d, n, eta) {
                 Some(dir) => Ray::new(offset_point(point, -ng), dir.unit()),
                 // Total internal reflection: the light that cannot leave is reflected.
-                None => Ray::new(above, reflect(d, n)),
+                None => {
+                    self.observer.total_internal_reflection();
+                    Ray::new(above, reflect(d, n))
+                }
             };
-            colour = colour.add_scaled(m.transmission, self.trace(&bent, depth - 1, px));
+            let seen = self.follow(RayKind::Refracted, &bent, depth - 1, px);
+            self.observer.term(Term::Refracted, m.transmission, seen);
+            colour = colour.add_scaled(m.transmission, seen);
         }
         colour
     }
@@ -287,7 +376,7 @@ impl<'w, R: Real> Tracer<'w, R> {
         m: &Material<R>,
         px: &mut Pixel,
     ) -> Vec3<R> {
-        let phong = |l: Vec3<R>| -> Vec3<R> {
+        let phong_terms = |l: Vec3<R>| -> Phong<R> {
             let n_dot_l = n.dot(l);
             let r = l.add_scaled(-(n_dot_l + n_dot_l), n);
             // A cosine is at most 1, but unit vectors rounded in fixed point are up to
@@ -299,9 +388,16 @@ impl<'w, R: Real> Tracer<'w, R> {
             } else {
                 R::ZERO
             };
-            (m.colour * (m.diffuse * n_dot_l))
-                .add_scaled(highlight, Vec3::new(R::ONE, R::ONE, R::ONE))
+            let diffuse = m.colour * (m.diffuse * n_dot_l);
+            Phong {
+                n_dot_l,
+                r_dot_e,
+                diffuse,
+                highlight,
+                value: diffuse.add_scaled(highlight, Vec3::new(R::ONE, R::ONE, R::ONE)),
+            }
         };
+        let phong = |l: Vec3<R>| phong_terms(l).value;
         // The shadow ray toward `to` (a point) or along `to` to infinity: its direction and
         // length, and whether the light is in front of the surface at all.
         let towards = |to: Vec3<R>, infinite: bool| -> (Vec3<R>, R, bool) {
@@ -316,10 +412,20 @@ impl<'w, R: Real> Tracer<'w, R> {
         };
         // One visible sample's light, or zero.
         let sample = |(l, dist, facing): (Vec3<R>, R, bool), px: &mut Pixel| -> Vec3<R> {
-            if !facing || self.occluded(&Ray::new(p, l), dist, index, px) {
+            self.observer.light_sample(l, dist, facing);
+            if !facing {
                 return Vec3::ZERO;
             }
-            phong(l)
+            let shadow = Ray::new(p, l);
+            self.observer.ray(RayKind::Shadow, 0, &shadow);
+            let blocker = self.occluder(&shadow, dist, index, px);
+            self.observer.shadow(blocker);
+            if blocker.is_some() {
+                return Vec3::ZERO;
+            }
+            let terms = phong_terms(l);
+            self.observer.phong(&terms);
+            terms.value
         };
         let received = match *light {
             Light::Point { position, .. } => sample(towards(position, false), px),
@@ -358,7 +464,9 @@ impl<'w, R: Real> Tracer<'w, R> {
                 sum * (R::ONE / R::from_i32((samples * samples) as i32))
             }
         };
-        received.filtered_by(light.colour())
+        let received = received.filtered_by(light.colour());
+        self.observer.light_end(index, received);
+        received
     }
 
     /// The sum, in sample order, of the light `p` receives from the `n x n` jittered points
@@ -379,7 +487,8 @@ impl<'w, R: Real> Tracer<'w, R> {
         at: impl Fn(R, R) -> Vec3<R>,
     ) -> Vec3<R> {
         let mut sum = Vec3::ZERO;
-        if !cfg!(feature = "simd") {
+        // An observer sees each shadow ray on its own: the same sum (`occluded_packet`).
+        if !cfg!(feature = "simd") || O::ACTIVE {
             let _ = (light, phong);
             stratified(n, px, |a, b, px| {
                 sum = sum + sample(towards(at(a, b), false), px);
