@@ -152,12 +152,52 @@ impl<R: Real> Sphere<R> {
         rules: &RootRules<R>,
         strategy: HitStrategy,
     ) -> R {
-        self.minray_roots(origin, dir, rules, strategy)
-            .chosen(rules)
+        let to_centre = self.centre - origin;
+        let b = dir.dot(to_centre);
+        let r2 = self.radius * self.radius;
+        let (near, far) = match strategy {
+            HitStrategy::Original => {
+                let disc = b * b - to_centre.dot(to_centre) + r2;
+                let u = if disc > R::ZERO {
+                    disc.sqrt()
+                } else {
+                    rules.no_root
+                };
+                (b - u, b + u)
+            }
+            HitStrategy::Robust => {
+                // The distance from the centre to the ray's line, squared, without b*b - U.U.
+                let off_line = to_centre - dir * b;
+                let disc = r2 - off_line.dot(off_line);
+                if disc > R::ZERO {
+                    // Roots of t^2 - 2bt + c = 0: q = b + sign(b) sqrt(disc) and c / q.
+                    let root = disc.sqrt();
+                    let c = to_centre.dot(to_centre) - r2;
+                    if b >= R::ZERO {
+                        let q = b + root;
+                        (c / q, q)
+                    } else {
+                        let q = b - root;
+                        (q, c / q)
+                    }
+                } else {
+                    (b - rules.no_root, b + rules.no_root)
+                }
+            }
+        };
+        if near > rules.near_root_above {
+            near
+        } else {
+            far
+        }
     }
 
     /// Both roots [`Self::minray_root`] chooses between, and whether they are real: what
-    /// `explain` shows of the constant set's decision.
+    /// `explain` shows of the constant set's decision. The same operations as
+    /// `minray_root`, which keeps its own copy: written as this function and
+    /// [`Roots::chosen`], it compiles to other instructions on a microcontroller, and
+    /// firmware's instruction counts are measured figures (`docs/footprint.md`). A test
+    /// checks that the two agree bit for bit.
     #[inline]
     pub fn minray_roots(
         &self,
@@ -256,6 +296,48 @@ mod tests {
 
     fn root(s: &Sphere<f64>, o: Vec3<f64>, d: Vec3<f64>, v: Variant, h: HitStrategy) -> f64 {
         s.minray_root(o, d, &v.root_rules(), h)
+    }
+
+    /// `minray_roots(..).chosen(..)` is `minray_root`, bit for bit, in every format.
+    fn roots_agree<R: Real>() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 10.0
+        };
+        for _ in 0..4000 {
+            let sphere = Sphere::<R>::from_f64(&Sphere::new(
+                Vec3::new(next(), next(), next()),
+                Vec3::new(1.0, 1.0, 1.0),
+                next().abs() * 0.3,
+                Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
+            ));
+            let origin = Vec3::<R>::from_f64(Vec3::new(next(), next(), next()));
+            let dir = Vec3::<R>::from_f64(Vec3::new(next(), next(), next())).unit();
+            for v in [Variant::Card, Variant::Listing] {
+                for h in [HitStrategy::Original, HitStrategy::Robust] {
+                    let rules = v.root_rules::<R>();
+                    let one = sphere.minray_root(origin, dir, &rules, h);
+                    let both = sphere.minray_roots(origin, dir, &rules, h).chosen(&rules);
+                    assert_eq!(
+                        one.to_f64().to_bits(),
+                        both.to_f64().to_bits(),
+                        "{}",
+                        R::NAME
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn both_roots_choose_what_minray_root_returns() {
+        roots_agree::<f64>();
+        roots_agree::<f32>();
+        roots_agree::<crate::Q32_32>();
+        roots_agree::<crate::Q16_16>();
     }
 
     #[test]

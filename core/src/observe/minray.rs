@@ -7,11 +7,13 @@
 //! ray(Camera, ...)
 //!   tested(sphere, ...) for every sphere, last to first; then nearest(...)
 //!   missed(ambient) | glow(...) | hit(...)
-//!   for each light, last to first: light(...), its shadow ray (ray(Shadow) tested nearest)
-//!     inside it, then shadow(...)
-//!   term(Ambient) term(Glow) term(Diffuse)  or out_of_depth()
-//!   ray(Reflected, ...) ... term(Reflected)
-//!   ray(Refracted, ...) ... term(Refracted)  or total_internal_reflection(...)
+//!   term(Glow)
+//!   for each light sphere, last to first (when kd != 0): light(...), and when e > 0 its
+//!     shadow ray, ray(Shadow) tested... nearest(...), then shadow(...); lights(sum);
+//!     term(Diffuse)
+//!   out_of_depth() | ray(Reflected, ...) ... ray_end(...) term(Reflected)
+//!     then total_internal_reflection(...) or ray(Refracted, ...) ... ray_end(...),
+//!     and term(Refracted)
 //! ray_end(colour)
 //! ```
 

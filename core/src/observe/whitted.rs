@@ -10,8 +10,8 @@
 //!   missed(background) | hit(...)
 //!   ambient(...)
 //!   for each light: light(index), then for each of its samples
-//!     light_sample(...), and when the surface faces it ray(Shadow) tested... shadow(...),
-//!     and when the sample is lit phong(...)
+//!     light_sample(...), and when the surface faces it ray(Shadow) shadow(...) (shadow
+//!     rays stop at the first blocker and tell only it), and when the sample is lit phong(...)
 //!     light_end(index, received)
 //!   out_of_depth() | ray(Reflected) ... term(Reflected)
 //!   [total_internal_reflection()] ray(Refracted) ... term(Refracted)
@@ -30,8 +30,6 @@ pub enum Test<R> {
     Miss,
     /// A hit at `t`, the new nearest.
     Hit(R),
-    /// (Shadow rays) the object lies between the point and the light.
-    Blocks,
 }
 
 /// The Phong terms of one light sample: `k_D (N.L) colour + k_S max(0, R.E)^n`.
@@ -115,7 +113,9 @@ pub trait Observer<R: Real> {
     #[inline(always)]
     fn light_sample(&self, dir: Vec3<R>, dist: R, facing: bool) {}
 
-    /// The shadow ray ended: the object in the way, or none (the sample is lit).
+    /// The shadow ray ended: the object in the way, or none (the sample is lit). Its
+    /// object tests are not told: the search stops at the first blocker, trying the light's
+    /// last blocker first, and it is kept as renders run it.
     #[inline(always)]
     fn shadow(&self, blocker: Option<usize>) {}
 

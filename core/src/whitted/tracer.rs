@@ -195,34 +195,17 @@ impl<'w, R: Real, O: Observer<R>> Tracer<'w, R, O> {
     /// first blocker ends it). The last blocker of light `light` is tested first, and a new
     /// one is remembered: the answer is the same in any order ([`super::shadow_cache`]).
     fn occluded(&self, ray: &Ray<R>, t_max: R, light: usize, px: &mut Pixel) -> bool {
-        self.occluder(ray, t_max, light, px).is_some()
-    }
-
-    /// [`Self::occluded`], naming the blocker it found.
-    fn occluder(&self, ray: &Ray<R>, t_max: R, light: usize, px: &mut Pixel) -> Option<usize> {
         let objects = self.objects;
-        let culled = |i: usize| {
-            !self.may_hit(i, ray, t_max) || (self.searches_linearly() && self.culled(i, ray, t_max))
-        };
         let blocks = |i: usize| {
-            let hit = self.may_hit(i, ray, t_max)
+            self.may_hit(i, ray, t_max)
                 && !(self.searches_linearly() && self.culled(i, ray, t_max))
-                && objects.get(i).is_some_and(|o| o.hits(ray, R::ZERO, t_max));
-            if O::ACTIVE {
-                let test = match (hit, culled(i)) {
-                    (true, _) => Test::Blocks,
-                    (false, true) => Test::Culled,
-                    (false, false) => Test::Miss,
-                };
-                self.observer.tested(i, test);
-            }
-            hit
+                && objects.get(i).is_some_and(|o| o.hits(ray, R::ZERO, t_max))
         };
         let last = px.shadows.get(light);
         if let Some(i) = last
             && blocks(i)
         {
-            return Some(i);
+            return true;
         }
         let mut blocker = None;
         let found = if self.searches_linearly() {
@@ -245,7 +228,7 @@ impl<'w, R: Real, O: Observer<R>> Tracer<'w, R, O> {
         if let Some(i) = blocker {
             px.shadows.set(light, i);
         }
-        if found { blocker } else { None }
+        found
     }
 
     /// Whether every ray tests every object in order, with no bounding volume first: the
@@ -418,11 +401,12 @@ impl<'w, R: Real, O: Observer<R>> Tracer<'w, R, O> {
             }
             let shadow = Ray::new(p, l);
             self.observer.ray(RayKind::Shadow, 0, &shadow);
-            let blocker = self.occluder(&shadow, dist, index, px);
-            self.observer.shadow(blocker);
-            if blocker.is_some() {
+            if self.occluded(&shadow, dist, index, px) {
+                // The blocker found is now the light's last blocker (`occluded` sets it).
+                self.observer.shadow(px.shadows.get(index));
                 return Vec3::ZERO;
             }
+            self.observer.shadow(None);
             let terms = phong_terms(l);
             self.observer.phong(&terms);
             terms.value
