@@ -15,6 +15,7 @@
 //!   [`bench_rays`] times camera and shadow rays at one, as the Embree anchor does.
 //! - [`accel`] builds acceleration structures into owned arrays and picks one for `auto`.
 //! - [`bake`] turns a scene file into Rust source (statics) for firmware.
+//! - [`explain`] prints the ray tree of one pixel (`cardray explain`), as text or JSON.
 //! - [`analyze`] reports what a scene needs and what firmware can drop (`cardray analyze`).
 //! - [`chart`] measures speed against accuracy per number format and maths (`cardray chart`),
 //!   on the host and with [`qemu`] on emulated boards.
@@ -25,6 +26,7 @@ pub mod bake;
 pub mod band;
 pub mod bench_rays;
 pub mod chart;
+pub mod explain;
 pub mod formats;
 pub mod guard;
 pub mod merge;

@@ -52,6 +52,34 @@ enum Command {
         .help("The picture the render would write: its format decides the output's size \
                and the time to write it (nothing is written)")))]
     Plan(PlanArgs),
+    /// Print the ray tree of one pixel: every ray, every object tested, each term of the
+    /// colour and the pixel's bytes (takes `render`'s options; writes nothing).
+    #[command(
+        mut_arg("output", |a| a.required(false).default_value("explain.ppm").hide(true)),
+        mut_arg("threads", |a| a.hide(true)),
+        mut_arg("ascii", |a| a.hide(true)),
+        mut_arg("quiet", |a| a.hide(true)),
+        mut_arg("band", |a| a.hide(true)),
+        mut_arg("yes", |a| a.hide(true))
+    )]
+    Explain(ExplainArgs),
+}
+
+#[derive(Debug, Args)]
+struct ExplainArgs {
+    #[command(flatten)]
+    render: RenderArgs,
+    /// The pixel's column (0 at the left).
+    x: u32,
+    /// The pixel's row (0 at the top).
+    y: u32,
+    /// Lecture scenes: the camera sample whose tree to print (0 first), for pixels of
+    /// several samples; the pixel's average follows.
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    sample: u32,
+    /// Print the tree as JSON, every number in full.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Debug, Args)]
@@ -250,6 +278,7 @@ fn main() -> ExitCode {
         Command::Bake(args) => report(bake_command(&args)),
         Command::Merge(args) => report(merge_command(&args)),
         Command::Plan(args) => report(plan_command(&args)),
+        Command::Explain(args) => report(explain_command(&args)),
     }
 }
 
@@ -363,6 +392,42 @@ fn minray_settings(args: &RenderArgs, file: &SceneFile) -> MinraySettings {
             StrategyArg::Robust => minray::HitStrategy::Robust,
         }),
     }
+}
+
+/// `cardray explain`: the tree of pixel (X, Y) of the picture `cardray render` with the same
+/// options would write.
+fn explain_command(args: &ExplainArgs) -> Result<(), String> {
+    let r = &args.render;
+    if r.band.is_some() {
+        return Err("--band applies to cardray render; explain traces one pixel".to_owned());
+    }
+    let any = scene_file::load_any(&r.scene).map_err(|e| e.to_string())?;
+    let job = match &any {
+        AnyScene::Minray(file) => {
+            render_world::refuse_lecture_options(r)?;
+            Job::Minray {
+                file,
+                settings: minray_settings(r, file),
+            }
+        }
+        AnyScene::World(world) => {
+            render_world::refuse_minray_options(r)?;
+            Job::World {
+                file: world,
+                settings: render_world::settings(r, world)?,
+                accel: r.accel.unwrap_or(world.accel),
+            }
+        }
+    };
+    let explanation =
+        cardray_host::explain::job(&job, (r.real, r.math), (args.x, args.y), args.sample)
+            .map_err(|e| e.to_string())?;
+    if args.json {
+        println!("{}", explanation.json());
+    } else {
+        print!("{}", explanation.text());
+    }
+    Ok(())
 }
 
 /// `cardray plan`: the render's cost, a rate measured on a sample of its pixels, and the

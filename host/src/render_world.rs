@@ -17,17 +17,7 @@ use super::RenderArgs;
 /// Renders a lecture scene as `args` ask.
 pub(crate) fn render(args: &RenderArgs, file: &WorldFile) -> Result<(), String> {
     let scene = args.scene.display();
-    for (given, option) in [
-        (args.minray_variant.is_some(), "--minray-variant"),
-        (args.hit_strategy.is_some(), "--hit-strategy"),
-    ] {
-        if given {
-            return Err(format!(
-                "{option} applies to minray scenes only; {scene} is a lecture \
-                 (model = \"phong\") scene"
-            ));
-        }
-    }
+    refuse_minray_options(args)?;
     let format = super::output_format(args)?;
     for line in mesh_warnings(file) {
         eprintln!("cardray: warning: {line}");
@@ -109,6 +99,23 @@ pub(crate) fn mesh_warnings(file: &WorldFile) -> Vec<String> {
             )
         })
         .collect()
+}
+
+/// Refuses the options that only minray scenes take, for a lecture scene.
+pub(crate) fn refuse_minray_options(args: &RenderArgs) -> Result<(), String> {
+    for (given, option) in [
+        (args.minray_variant.is_some(), "--minray-variant"),
+        (args.hit_strategy.is_some(), "--hit-strategy"),
+    ] {
+        if given {
+            return Err(format!(
+                "{option} applies to minray scenes only; {} is a lecture \
+                 (model = \"phong\") scene",
+                args.scene.display()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Refuses the options that only lecture scenes take, for a minray scene.
