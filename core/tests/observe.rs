@@ -260,7 +260,7 @@ fn minray_observed_is_rendered<R: Real>(variant: minray::Variant) {
         .unwrap();
     for y in 0..24 {
         for x in 0..24 {
-            let c = renderer.observe(x, y, &Recorder::default());
+            let c = renderer.observe(x, y, Recorder::default());
             let observed = Rgb8::new(c.x.quantise(), c.y.quantise(), c.z.quantise());
             assert_eq!(
                 observed,
