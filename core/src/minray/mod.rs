@@ -8,14 +8,7 @@
 mod camera;
 mod hit_strategy;
 pub mod listing;
-#[cfg(all(
-    feature = "simd",
-    any(
-        target_feature = "sse2",
-        target_feature = "neon",
-        target_feature = "simd128"
-    )
-))]
+#[cfg(feature = "simd")]
 mod packet;
 mod renderer;
 mod scene;

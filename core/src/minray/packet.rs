@@ -1,13 +1,19 @@
-//! Camera rays of neighbouring pixels traced together (feature `simd`): SIMD lanes are rays.
+//! Rays of neighbouring pixels traced together (feature `simd`): SIMD lanes are rays.
 //!
-//! A row is cut into packets of `LANES` neighbouring pixels. Their camera directions and their
-//! nearest spheres are computed lane by lane with exactly the operations of
-//! [`super::Camera::ray_direction`] and [`super::Tracer::intersect`], in the same order: IEEE
+//! A row is cut into packets of `N` neighbouring pixels (4 in `f64`, 8 in `f32`), and each
+//! packet goes down minray's ray tree together: the camera rays, then at every level the
+//! reflected rays of the lanes that reflect and the refracted rays of the lanes that
+//! refract, each set a packet of its own (origins differ from lane to lane), and the shadow
+//! rays of all lanes toward one light. Nearest spheres and shadow tests are computed lane
+//! by lane with exactly the operations of [`super::Sphere::minray_root`],
+//! [`super::Tracer::intersect`] and [`super::Tracer::sees`] in the same order: IEEE
 //! addition, subtraction, multiplication, division and square root round each lane as they
 //! round the one value of the scalar code, comparisons select what the scalar branches pick
-//! (a square root of a negative is computed and then not selected), so every lane ends with
-//! the scalar path's bits. From its hit on, each ray is shaded by the scalar
-//! [`super::Tracer::shade`]: reflected, refracted and shadow rays go their own ways.
+//! (a square root of a negative is computed and then not selected). What a lane does at its
+//! hit (the normal, the light sum, the secondary rays' directions) is the scalar
+//! [`super::Tracer::shade`]'s arithmetic, lane by lane, and each lane's colour is summed in
+//! the scalar order, so every pixel ends with the scalar path's bits (the tests below
+//! compare every pixel).
 //!
 //! The lanes are [`wide`]'s portable vectors: `f64x4` and `f32x8`, which are AVX registers
 //! when the build enables AVX (`-C target-cpu=native`), pairs of SSE2 registers on any other
@@ -16,6 +22,7 @@
 //! types are picked by [`core::any::Any`] on the format, which costs nothing once compiled.
 
 use core::any::Any;
+use core::ops::{Add, BitAnd, Div, Mul, Sub};
 
 use wide::{CmpGe, CmpGt, CmpLe, CmpLt, f32x8, f64x4};
 
@@ -24,11 +31,15 @@ use super::hit_strategy::HitStrategy;
 use super::sphere::Sphere;
 use super::tracer::Tracer;
 use super::variant::RootRules;
+use crate::geom::{SIMD_LANES, offset_point};
 use crate::output::Rgb8;
 use crate::{Real, Vec3};
 
-/// Renders row `y` into `row` (exactly the picture width long) with packets of camera rays,
-/// if the format has lanes; `false` (and `row` untouched) if not.
+/// The most lanes of any format (`f32x8`).
+const MAX_LANES: usize = 8;
+
+/// Renders row `y` into `row` (exactly the picture width long) with packets of rays, if
+/// the format has lanes; `false` (and `row` untouched) if not.
 pub(super) fn render_row<R: Real>(
     tracer: &Tracer<'_, R>,
     camera: &Camera<R>,
@@ -36,7 +47,11 @@ pub(super) fn render_row<R: Real>(
     y: u32,
     row: &mut [Rgb8],
 ) -> bool {
-    render_row_f64(tracer, camera, depth, y, row) || render_row_f32(tracer, camera, depth, y, row)
+    if !SIMD_LANES {
+        return false;
+    }
+    row_in::<R, f64x4>(tracer, camera, depth, y, row)
+        || row_in::<R, f32x8>(tracer, camera, depth, y, row)
 }
 
 /// The most lights [`sees`] answers for at once.
@@ -51,8 +66,11 @@ pub(super) fn sees<R: Real>(
     dirs: &[Vec3<R>; LIGHTS],
     count: usize,
 ) -> Option<u32> {
-    sees_f64(tracer, origin, targets, dirs, count)
-        .or_else(|| sees_f32(tracer, origin, targets, dirs, count))
+    if !SIMD_LANES {
+        return None;
+    }
+    sees_in::<R, f64x4>(tracer, origin, targets, dirs, count)
+        .or_else(|| sees_in::<R, f32x8>(tracer, origin, targets, dirs, count))
 }
 
 /// `value` as a `T`, when `T` is the type it has.
@@ -61,260 +79,605 @@ fn cast<S: Any + Copy, T: Any + Copy>(value: &S) -> Option<T> {
     (value as &dyn Any).downcast_ref::<T>().copied()
 }
 
-/// One format's packet kernel: `$real` scalars in `$lanes` vectors of `$n` lanes.
-macro_rules! packet_kernel {
-    ($render_row:ident, $sees:ident, $real:ty, $lanes:ty, $n:literal) => {
-        fn $render_row<R: Real>(
-            tracer: &Tracer<'_, R>,
-            camera: &Camera<R>,
-            depth: u32,
-            y: u32,
-            row: &mut [Rgb8],
-        ) -> bool {
-            let (Some(cam), Some(rules)) = (
-                cast::<Camera<R>, Camera<$real>>(camera),
-                cast::<RootRules<R>, RootRules<$real>>(&tracer.rules),
-            ) else {
-                return false;
-            };
-            let Some(level) = depth.checked_sub(1) else {
-                return false; // depth 0: the scalar path's black
-            };
-            let (half_width, half_height, focal) = cam.projection();
-            let mut chunks = row.chunks_exact_mut($n);
-            let mut x0 = 0_u32;
-            for pixels in &mut chunks {
-                // The camera: (x - W/2, f, H/2 - y), then `unit`: 0 + (1/sqrt(v.v)) v.
-                let mut dx = [0.0 as $real; $n];
-                for (lane, d) in dx.iter_mut().enumerate() {
-                    let x = x0.wrapping_add(lane as u32) as i32;
-                    *d = <$real>::from_i32(x.wrapping_sub(half_width));
-                }
-                let vx = <$lanes>::from(dx);
-                let vy = <$lanes>::splat(focal);
-                let vz = <$lanes>::splat(<$real>::from_i32(half_height.wrapping_sub(y as i32)));
-                let len = (vx * vx + vy * vy + vz * vz).sqrt();
-                let a = <$lanes>::splat(1.0) / len;
-                let zero = <$lanes>::splat(0.0);
-                let dir = [zero + a * vx, zero + a * vy, zero + a * vz];
-                let (best, tmin) = nearest(&tracer.spheres, dir, &rules, tracer.strategy);
-                let (dxs, dys, dzs) = (dir[0].to_array(), dir[1].to_array(), dir[2].to_array());
-                let tmins = tmin.to_array();
-                for lane in 0..$n {
-                    let d = Vec3::new(dxs[lane], dys[lane], dzs[lane]);
-                    let (Some(d), Some(t)) = (
-                        cast::<Vec3<$real>, Vec3<R>>(&d),
-                        cast::<$real, R>(&tmins[lane]),
-                    ) else {
-                        return false; // unreachable: R is $real
-                    };
-                    let hit = best[lane].map(|index| (index, t));
-                    let c = tracer.shade(level, Vec3::ZERO, d, hit);
-                    if let Some(p) = pixels.get_mut(lane) {
-                        *p = Rgb8::new(c.x.quantise(), c.y.quantise(), c.z.quantise());
-                    }
-                }
-                x0 = x0.wrapping_add($n);
-            }
-            // The last pixels of a row whose width is not a multiple of the lanes.
-            for (pixel, x) in chunks.into_remainder().iter_mut().zip(x0..) {
-                let c = tracer.trace(depth, Vec3::ZERO, camera.ray_direction(x, y));
-                *pixel = Rgb8::new(c.x.quantise(), c.y.quantise(), c.z.quantise());
-            }
-            true
-        }
+/// `value` as a `&T`, when `T` is the type it has.
+#[inline(always)]
+fn cast_ref<S: Any, T: Any>(value: &S) -> Option<&T> {
+    (value as &dyn Any).downcast_ref::<T>()
+}
 
-        fn $sees<R: Real>(
-            tracer: &Tracer<'_, R>,
-            origin: Vec3<R>,
-            targets: &[usize; LIGHTS],
-            dirs: &[Vec3<R>; LIGHTS],
-            count: usize,
-        ) -> Option<u32> {
-            let rules = cast::<RootRules<R>, RootRules<$real>>(&tracer.rules)?;
-            let origin = cast::<Vec3<R>, Vec3<$real>>(&origin)?;
-            let strategy = tracer.strategy;
-            let mut seen = 0_u32;
-            for start in (0..count.min(LIGHTS)).step_by($n) {
-                // `Tracer::sees` for each lane: the target's own root first ...
-                let mut goal = [<$real>::INFINITY; $n];
-                let mut d = [[0.0 as $real; $n]; 3];
-                let (mut alive, mut target) = (0_u32, [usize::MAX; $n]);
-                for lane in 0..$n.min(count - start) {
-                    let (t, dir) = (*targets.get(start + lane)?, dirs.get(start + lane)?);
-                    let dir = cast::<Vec3<R>, Vec3<$real>>(dir)?;
-                    let sphere = cast::<Sphere<R>, Sphere<$real>>(tracer.spheres.get(t)?)?;
-                    let u = sphere.minray_root(origin, dir, &rules, strategy);
-                    if rules.accepts(u) && u < rules.initial_tmin {
-                        alive |= 1 << lane;
-                    }
-                    goal[lane] = u;
-                    target[lane] = t;
-                    d[0][lane] = dir.x;
-                    d[1][lane] = dir.y;
-                    d[2][lane] = dir.z;
-                }
-                let dir = [
-                    <$lanes>::from(d[0]),
-                    <$lanes>::from(d[1]),
-                    <$lanes>::from(d[2]),
-                ];
-                let goal = <$lanes>::from(goal);
-                // ... then every other sphere: a later one blocks with a root <= the
-                // target's, an earlier one with a root < it (the first blocker decides).
-                for (index, sphere) in tracer.spheres.iter().enumerate() {
-                    if alive == 0 {
-                        break;
-                    }
-                    let sphere = cast::<Sphere<R>, Sphere<$real>>(sphere)?;
-                    let (mut later, mut earlier) = (0_u32, 0_u32);
-                    for (lane, &t) in target.iter().enumerate() {
-                        later |= u32::from(index > t && t != usize::MAX) << lane;
-                        earlier |= u32::from(index < t && t != usize::MAX) << lane;
-                    }
-                    if (later | earlier) & alive == 0 {
-                        continue;
-                    }
-                    let v = <$lanes>::root(&sphere, origin, dir, &rules, strategy);
-                    let from = <$lanes>::splat(rules.accept_from);
-                    let counts = if rules.accept_equal {
-                        v.cmp_ge(from)
-                    } else {
-                        v.cmp_gt(from)
-                    };
-                    let counts = counts.move_mask() as u32;
-                    let le = v.cmp_le(goal).move_mask() as u32;
-                    let lt = v.cmp_lt(goal).move_mask() as u32;
-                    alive &= !(counts & ((later & le) | (earlier & lt)));
-                }
-                seen |= alive << start;
-            }
-            Some(seen)
-        }
+/// The lane operations the kernels need of a vector type: `wide`'s, by name.
+trait Lanes:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + BitAnd<Output = Self>
+{
+    /// The scalar of a lane.
+    type Real: Real + 'static;
+    /// How many lanes.
+    const N: usize;
+    fn splat(value: Self::Real) -> Self;
+    /// The first `N` values.
+    fn load(values: &[Self::Real; MAX_LANES]) -> Self;
+    fn store(self) -> [Self::Real; MAX_LANES];
+    fn sqrt(self) -> Self;
+    fn gt(self, other: Self) -> Self;
+    fn ge(self, other: Self) -> Self;
+    fn lt(self, other: Self) -> Self;
+    fn le(self, other: Self) -> Self;
+    /// `t` in the lanes where `self` (a comparison's mask) is set, else `f`.
+    fn select(self, t: Self, f: Self) -> Self;
+    /// A comparison's mask as bits, lane 0 the lowest.
+    fn bits(self) -> u32;
+}
 
-        impl Nearest for $lanes {
+macro_rules! lanes {
+    ($lanes:ty, $real:ty, $n:literal) => {
+        impl Lanes for $lanes {
             type Real = $real;
-            const LANES: usize = $n;
-
+            const N: usize = $n;
             #[inline(always)]
-            fn root(
-                sphere: &Sphere<$real>,
-                origin: Vec3<$real>,
-                dir: [Self; 3],
-                rules: &RootRules<$real>,
-                strategy: HitStrategy,
-            ) -> Self {
-                // `Sphere::minray_root` for rays from one origin: `U = c - E`, `U.U` and
-                // `r*r` are one value for every lane.
-                let u = sphere.centre - origin;
-                let uu = u.dot(u);
-                let r2 = sphere.radius * sphere.radius;
-                let [dx, dy, dz] = dir;
-                let b = dx * Self::splat(u.x) + dy * Self::splat(u.y) + dz * Self::splat(u.z);
-                let zero = Self::splat(0.0);
-                let (near, far) = match strategy {
-                    HitStrategy::Original => {
-                        let disc = b * b - Self::splat(uu) + Self::splat(r2);
-                        let root = disc
-                            .cmp_gt(zero)
-                            .blend(disc.sqrt(), Self::splat(rules.no_root));
-                        (b - root, b + root)
-                    }
-                    HitStrategy::Robust => {
-                        let off = [
-                            Self::splat(u.x) - dx * b,
-                            Self::splat(u.y) - dy * b,
-                            Self::splat(u.z) - dz * b,
-                        ];
-                        let disc =
-                            Self::splat(r2) - (off[0] * off[0] + off[1] * off[1] + off[2] * off[2]);
-                        let root = disc.sqrt();
-                        let c = Self::splat(uu - r2);
-                        let ahead = b.cmp_ge(zero);
-                        let q = ahead.blend(b + root, b - root);
-                        let hit = disc.cmp_gt(zero);
-                        let near = hit.blend(ahead.blend(c / q, q), b - Self::splat(rules.no_root));
-                        let far = hit.blend(ahead.blend(q, c / q), b + Self::splat(rules.no_root));
-                        (near, far)
-                    }
-                };
-                near.cmp_gt(Self::splat(rules.near_root_above))
-                    .blend(near, far)
+            fn splat(value: $real) -> Self {
+                <$lanes>::splat(value)
             }
-
             #[inline(always)]
-            fn accepted(u: Self, tmin: Self, rules: &RootRules<$real>) -> (Self, u32) {
-                let from = Self::splat(rules.accept_from);
-                let counts = if rules.accept_equal {
-                    u.cmp_ge(from)
-                } else {
-                    u.cmp_gt(from)
-                };
-                let nearer = counts & u.cmp_lt(tmin);
-                (nearer.blend(u, tmin), nearer.move_mask() as u32)
+            fn load(values: &[$real; MAX_LANES]) -> Self {
+                let mut lanes = [0.0; $n];
+                lanes.copy_from_slice(&values[..$n]);
+                <$lanes>::from(lanes)
             }
-
             #[inline(always)]
-            fn splat_real(value: $real) -> Self {
-                Self::splat(value)
+            fn store(self) -> [$real; MAX_LANES] {
+                let mut values = [0.0; MAX_LANES];
+                values[..$n].copy_from_slice(&self.to_array());
+                values
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                <$lanes>::sqrt(self)
+            }
+            #[inline(always)]
+            fn gt(self, other: Self) -> Self {
+                self.cmp_gt(other)
+            }
+            #[inline(always)]
+            fn ge(self, other: Self) -> Self {
+                self.cmp_ge(other)
+            }
+            #[inline(always)]
+            fn lt(self, other: Self) -> Self {
+                self.cmp_lt(other)
+            }
+            #[inline(always)]
+            fn le(self, other: Self) -> Self {
+                self.cmp_le(other)
+            }
+            #[inline(always)]
+            fn select(self, t: Self, f: Self) -> Self {
+                self.blend(t, f)
+            }
+            #[inline(always)]
+            fn bits(self) -> u32 {
+                self.move_mask() as u32
             }
         }
     };
 }
 
-/// The lane operations [`nearest`] needs of a vector type.
-trait Nearest: Copy {
-    /// The scalar of a lane.
-    type Real: Real;
-    /// How many lanes.
-    const LANES: usize;
-    /// `Sphere::minray_root` for rays from `origin` along `dir`, lane by lane.
-    fn root(
-        sphere: &Sphere<Self::Real>,
-        origin: Vec3<Self::Real>,
-        dir: [Self; 3],
-        rules: &RootRules<Self::Real>,
-        strategy: HitStrategy,
-    ) -> Self;
-    /// Which lanes keep root `u` (accepted and strictly nearer than `tmin`): the new `tmin`
-    /// and the lanes as bits.
-    fn accepted(u: Self, tmin: Self, rules: &RootRules<Self::Real>) -> (Self, u32);
-    /// Every lane `value`.
-    fn splat_real(value: Self::Real) -> Self;
+lanes!(f64x4, f64, 4);
+lanes!(f32x8, f32, 8);
+
+/// The set lanes of `bits`, lowest first.
+#[inline(always)]
+fn each(mut bits: u32) -> impl Iterator<Item = usize> {
+    core::iter::from_fn(move || {
+        (bits != 0).then(|| {
+            let lane = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            lane
+        })
+    })
 }
 
-/// [`Tracer::intersect`] for a packet of camera rays: spheres last to first, a root kept
-/// when accepted and strictly nearer, so of equally near spheres the later one wins.
-#[inline(always)]
-fn nearest<R: Real, V: Nearest>(
-    spheres: &[Sphere<R>],
-    dir: [V; 3],
-    rules: &RootRules<V::Real>,
-    strategy: HitStrategy,
-) -> ([Option<usize>; 8], V) {
-    let mut best = [None; 8];
-    let mut tmin = V::splat_real(rules.initial_tmin);
-    for (index, sphere) in spheres.iter().enumerate().rev() {
-        let Some(sphere) = cast::<Sphere<R>, Sphere<V::Real>>(sphere) else {
-            continue; // unreachable: the caller checked the format
-        };
-        let u = V::root(&sphere, Vec3::ZERO, dir, rules, strategy);
-        let (kept, mut lanes) = V::accepted(u, tmin, rules);
-        tmin = kept;
-        while lanes != 0 {
-            let lane = lanes.trailing_zeros() as usize;
-            if let Some(b) = best.get_mut(lane) {
-                *b = Some(index);
+/// A packet of rays: origins and directions, component by component, lane by lane.
+#[derive(Clone, Copy)]
+struct Rays<R> {
+    origin: [[R; MAX_LANES]; 3],
+    dir: [[R; MAX_LANES]; 3],
+}
+
+impl<R: Real> Rays<R> {
+    const EMPTY: Self = Self {
+        origin: [[R::ZERO; MAX_LANES]; 3],
+        dir: [[R::ZERO; MAX_LANES]; 3],
+    };
+
+    #[inline(always)]
+    fn set(&mut self, lane: usize, origin: Vec3<R>, dir: Vec3<R>) {
+        for (axis, (o, d)) in self.origin.iter_mut().zip(&mut self.dir).enumerate() {
+            if let (Some(o), Some(d)) = (o.get_mut(lane), d.get_mut(lane)) {
+                (*o, *d) = (origin.axis(axis), dir.axis(axis));
             }
-            lanes &= lanes - 1;
         }
     }
-    debug_assert!(V::LANES <= best.len());
-    (best, tmin)
+
+    #[inline(always)]
+    fn get(&self, lane: usize) -> (Vec3<R>, Vec3<R>) {
+        let at = |v: &[[R; MAX_LANES]; 3]| {
+            let c = |axis: &[R; MAX_LANES]| axis.get(lane).copied().unwrap_or(R::ZERO);
+            Vec3::new(c(&v[0]), c(&v[1]), c(&v[2]))
+        };
+        (at(&self.origin), at(&self.dir))
+    }
+
+    #[inline(always)]
+    fn lanes<V: Lanes<Real = R>>(&self) -> ([V; 3], [V; 3]) {
+        let v = |a: &[[R; MAX_LANES]; 3]| [V::load(&a[0]), V::load(&a[1]), V::load(&a[2])];
+        (v(&self.origin), v(&self.dir))
+    }
 }
 
-packet_kernel!(render_row_f64, sees_f64, f64, f64x4, 4);
-packet_kernel!(render_row_f32, sees_f32, f32, f32x8, 8);
+/// What the kernels read of a [`Tracer`], in the lanes' format `R`.
+struct Job<'s, T, R> {
+    /// The spheres, in the caller's format `T` (which is `R`; each is cast on use).
+    spheres: &'s [Sphere<T>],
+    ambient: Vec3<R>,
+    rules: RootRules<R>,
+    strategy: HitStrategy,
+}
+
+impl<'s, T: Real, R: Real + 'static> Job<'s, T, R> {
+    /// The job of `tracer`, if its format is `R`.
+    fn new(tracer: &Tracer<'s, T>) -> Option<Self> {
+        // A ray that hits nothing sees the ambient colour.
+        let ambient = tracer.shade(0, Vec3::ZERO, Vec3::ZERO, None);
+        Some(Self {
+            spheres: tracer.spheres,
+            ambient: cast::<Vec3<T>, Vec3<R>>(&ambient)?,
+            rules: cast::<RootRules<T>, RootRules<R>>(&tracer.rules)?,
+            strategy: tracer.strategy,
+        })
+    }
+
+    /// Sphere `index`.
+    #[inline(always)]
+    fn sphere(&self, index: usize) -> Option<&'s Sphere<R>> {
+        cast_ref::<Sphere<T>, Sphere<R>>(self.spheres.get(index)?)
+    }
+
+    /// The spheres with their indices.
+    #[inline(always)]
+    fn all(&self) -> impl DoubleEndedIterator<Item = (usize, &'s Sphere<R>)> + '_ {
+        self.spheres
+            .iter()
+            .enumerate()
+            .filter_map(|(i, s)| Some((i, cast_ref::<Sphere<T>, Sphere<R>>(s)?)))
+    }
+
+    /// `Sphere::minray_root` for the rays `origin + t dir`, lane by lane.
+    #[inline(always)]
+    fn root<V: Lanes<Real = R>>(&self, sphere: &Sphere<R>, origin: &[V; 3], dir: &[V; 3]) -> V {
+        let rules = &self.rules;
+        let c = sphere.centre;
+        let u = [
+            V::splat(c.x) - origin[0],
+            V::splat(c.y) - origin[1],
+            V::splat(c.z) - origin[2],
+        ];
+        let [dx, dy, dz] = *dir;
+        let b = dx * u[0] + dy * u[1] + dz * u[2];
+        let uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+        let r2 = V::splat(sphere.radius * sphere.radius);
+        let zero = V::splat(R::ZERO);
+        let (near, far) = match self.strategy {
+            HitStrategy::Original => {
+                let disc = b * b - uu + r2;
+                let root = disc.gt(zero).select(disc.sqrt(), V::splat(rules.no_root));
+                (b - root, b + root)
+            }
+            HitStrategy::Robust => {
+                let off = [u[0] - dx * b, u[1] - dy * b, u[2] - dz * b];
+                let disc = r2 - (off[0] * off[0] + off[1] * off[1] + off[2] * off[2]);
+                let root = disc.sqrt();
+                let c = uu - r2;
+                let ahead = b.ge(zero);
+                let q = ahead.select(b + root, b - root);
+                let hit = disc.gt(zero);
+                let no_root = V::splat(rules.no_root);
+                let near = hit.select(ahead.select(c / q, q), b - no_root);
+                let far = hit.select(ahead.select(q, c / q), b + no_root);
+                (near, far)
+            }
+        };
+        near.gt(V::splat(rules.near_root_above)).select(near, far)
+    }
+
+    /// `RootRules::accepts`, lane by lane, as a mask.
+    #[inline(always)]
+    fn accepts<V: Lanes<Real = R>>(&self, u: V) -> V {
+        let from = V::splat(self.rules.accept_from);
+        if self.rules.accept_equal {
+            u.ge(from)
+        } else {
+            u.gt(from)
+        }
+    }
+
+    /// `Tracer::intersect` for each ray: spheres last to first, a root kept when accepted
+    /// and strictly nearer, so of equally near spheres the later one wins. The sphere
+    /// (`usize::MAX`: none) and its root, per lane.
+    #[inline(always)]
+    fn nearest<V: Lanes<Real = R>>(
+        &self,
+        origin: &[V; 3],
+        dir: &[V; 3],
+    ) -> ([usize; MAX_LANES], [R; MAX_LANES]) {
+        let mut best = [usize::MAX; MAX_LANES];
+        let mut tmin = V::splat(self.rules.initial_tmin);
+        for (index, sphere) in self.all().rev() {
+            let u = self.root(sphere, origin, dir);
+            let nearer = self.accepts(u) & u.lt(tmin);
+            tmin = nearer.select(u, tmin);
+            for lane in each(nearer.bits()) {
+                if let Some(b) = best.get_mut(lane) {
+                    *b = index;
+                }
+            }
+        }
+        (best, tmin.store())
+    }
+
+    /// `Tracer::sees(target, origin, dir)` for the rays of the lanes set in `open`: the
+    /// lanes that see sphere `target`, as bits. The target's own root first, then every
+    /// other sphere: a later one blocks with a root `<=` the target's, an earlier one with a
+    /// root `<` it; a lane is closed by its first blocker.
+    #[inline(always)]
+    fn sees<V: Lanes<Real = R>>(
+        &self,
+        target: usize,
+        origin: &[V; 3],
+        dir: &[V; 3],
+        open: u32,
+    ) -> u32 {
+        let Some(goal) = self.sphere(target) else {
+            return 0;
+        };
+        let u = self.root(goal, origin, dir);
+        let first = self.accepts(u) & u.lt(V::splat(self.rules.initial_tmin));
+        let mut alive = open & first.bits();
+        for (index, sphere) in self.all() {
+            if alive == 0 {
+                break;
+            }
+            if index == target {
+                continue;
+            }
+            let v = self.root(sphere, origin, dir);
+            let near = if index > target { v.le(u) } else { v.lt(u) };
+            alive &= !(self.accepts(v) & near).bits();
+        }
+        alive
+    }
+
+    /// `Tracer::trace(level, ...)` for the rays of the lanes set in `open`: their colours
+    /// (black in the other lanes).
+    fn trace<V: Lanes<Real = R>>(
+        &self,
+        level: u32,
+        rays: &Rays<R>,
+        open: u32,
+    ) -> [Vec3<R>; MAX_LANES] {
+        let Some(level) = level.checked_sub(1) else {
+            return [Vec3::ZERO; MAX_LANES];
+        };
+        let (origin, dir) = rays.lanes::<V>();
+        let (best, tmin) = self.nearest(&origin, &dir);
+        self.shade::<V>(level, rays, &best, &tmin, open)
+    }
+
+    /// `Tracer::shade(level, ...)` for the lanes set in `open`, given their nearest hits.
+    fn shade<V: Lanes<Real = R>>(
+        &self,
+        level: u32,
+        rays: &Rays<R>,
+        best: &[usize; MAX_LANES],
+        tmin: &[R; MAX_LANES],
+        open: u32,
+    ) -> [Vec3<R>; MAX_LANES] {
+        let mut colour = [Vec3::ZERO; MAX_LANES];
+        // Per lane: the sphere, the hit point, the normal facing the ray, cos, eta and the
+        // point secondary rays leave from on the outside.
+        let mut sphere = [None; MAX_LANES];
+        let mut point = [Vec3::ZERO; MAX_LANES];
+        let mut normal = [Vec3::ZERO; MAX_LANES];
+        let mut outside = [Vec3::ZERO; MAX_LANES];
+        let mut cos = [R::ZERO; MAX_LANES];
+        let mut eta = [R::ZERO; MAX_LANES];
+        let (mut live, mut lit) = (0_u32, 0_u32);
+        let leave = |point: Vec3<R>, side: Vec3<R>| match self.strategy {
+            HitStrategy::Original => point,
+            HitStrategy::Robust => offset_point(point, side),
+        };
+        for lane in each(open) {
+            let (Some(c), Some(&index), Some(&t)) =
+                (colour.get_mut(lane), best.get(lane), tmin.get(lane))
+            else {
+                continue;
+            };
+            let Some(s) = self.sphere(index) else {
+                *c = self.ambient;
+                continue;
+            };
+            let m = &s.material;
+            *c = Vec3::ZERO.add_scaled(m.emission, s.colour);
+            if m.diffuse == R::ZERO && m.specular == R::ZERO && m.transmission == R::ZERO {
+                continue;
+            }
+            let (o, d) = rays.get(lane);
+            let mut e = m.refractive_index;
+            let p = o.add_scaled(t, d);
+            let mut n = (s.centre - p).unit();
+            let mut k = -d.dot(n);
+            if k < R::ZERO {
+                n = n.negated();
+                e = R::ONE / e;
+                k = -k;
+            }
+            if let (Some(sp), Some(pp), Some(np), Some(op), Some(kp), Some(ep)) = (
+                sphere.get_mut(lane),
+                point.get_mut(lane),
+                normal.get_mut(lane),
+                outside.get_mut(lane),
+                cos.get_mut(lane),
+                eta.get_mut(lane),
+            ) {
+                (*sp, *pp, *np, *op, *kp, *ep) = (Some(s), p, n, leave(p, n), k, e);
+            }
+            live |= 1 << lane;
+            if m.diffuse != R::ZERO {
+                lit |= 1 << lane;
+            }
+        }
+        if lit != 0 {
+            let mut at = Rays::EMPTY;
+            for lane in each(lit) {
+                if let (Some(&o), Some(&n)) = (outside.get(lane), normal.get(lane)) {
+                    at.set(lane, o, n);
+                }
+            }
+            let light = self.light_at::<V>(&at, lit);
+            for lane in each(lit) {
+                if let (Some(c), Some(Some(s)), Some(l)) =
+                    (colour.get_mut(lane), sphere.get(lane), light.get(lane))
+                {
+                    *c = c.add_scaled(s.material.diffuse, l.filtered_by(s.colour));
+                }
+            }
+        }
+        if level == 0 || live == 0 {
+            return colour;
+        }
+        // The reflected rays, then the refracted ones, each lane's in the scalar order.
+        let mut next = Rays::EMPTY;
+        let mut going = 0_u32;
+        for lane in each(live) {
+            if let (Some(Some(s)), Some(&n), Some(&k), Some(&o)) = (
+                sphere.get(lane),
+                normal.get(lane),
+                cos.get(lane),
+                outside.get(lane),
+            ) && s.material.specular != R::ZERO
+            {
+                let (_, d) = rays.get(lane);
+                next.set(lane, o, d.add_scaled(R::from_i32(2) * k, n));
+                going |= 1 << lane;
+            }
+        }
+        if going != 0 {
+            let seen = self.trace::<V>(level, &next, going);
+            for lane in each(going) {
+                if let (Some(c), Some(Some(s)), Some(r)) =
+                    (colour.get_mut(lane), sphere.get(lane), seen.get(lane))
+                {
+                    *c = c.add_scaled(s.material.specular, *r);
+                }
+            }
+        }
+        let (mut going, mut glass) = (0_u32, 0_u32);
+        for lane in each(live) {
+            let (Some(Some(s)), Some(&n), Some(&k), Some(&e), Some(&p)) = (
+                sphere.get(lane),
+                normal.get(lane),
+                cos.get(lane),
+                eta.get(lane),
+                point.get(lane),
+            ) else {
+                continue;
+            };
+            if s.material.transmission == R::ZERO {
+                continue;
+            }
+            glass |= 1 << lane;
+            // Snell's law: e is cos^2 of the refracted angle; e <= 0 is total internal
+            // reflection.
+            let snell = R::ONE - e * e * (R::ONE - k * k);
+            if snell > R::ZERO {
+                let (_, d) = rays.get(lane);
+                let bend = Vec3::ZERO.add_scaled(e * k - snell.sqrt(), n);
+                next.set(lane, leave(p, n.negated()), bend.add_scaled(e, d));
+                going |= 1 << lane;
+            }
+        }
+        if glass != 0 {
+            let seen = if going != 0 {
+                self.trace::<V>(level, &next, going)
+            } else {
+                [Vec3::ZERO; MAX_LANES]
+            };
+            for lane in each(glass) {
+                if let (Some(c), Some(Some(s)), Some(r)) =
+                    (colour.get_mut(lane), sphere.get(lane), seen.get(lane))
+                {
+                    let refracted = if going >> lane & 1 == 1 {
+                        *r
+                    } else {
+                        Vec3::ZERO
+                    };
+                    *c = c.add_scaled(s.material.transmission, refracted);
+                }
+            }
+        }
+        colour
+    }
+
+    /// `Tracer::light_at` for the lanes set in `open`: the ambient colour plus `kl * (N.L)`
+    /// times the colour of every light the lane's point sees, lights last to first, each
+    /// light's shadow rays from all lanes tested together. `at` holds each lane's point
+    /// (as the origin) and normal (as the direction).
+    #[inline(always)]
+    fn light_at<V: Lanes<Real = R>>(&self, at: &Rays<R>, open: u32) -> [Vec3<R>; MAX_LANES] {
+        let mut light = [self.ambient; MAX_LANES];
+        let (p, n) = at.lanes::<V>();
+        let zero = V::splat(R::ZERO);
+        for (l, lamp) in self.all().rev() {
+            if lamp.material.emission == R::ZERO {
+                continue;
+            }
+            // `(lamp.centre - p).unit()`: 0 + (1/sqrt(v.v)) v; then `kl * N.L`.
+            let c = lamp.centre;
+            let v = [
+                V::splat(c.x) - p[0],
+                V::splat(c.y) - p[1],
+                V::splat(c.z) - p[2],
+            ];
+            let a = V::splat(R::ONE) / (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let towards = [zero + a * v[0], zero + a * v[1], zero + a * v[2]];
+            let e = V::splat(lamp.material.emission)
+                * (n[0] * towards[0] + n[1] * towards[1] + n[2] * towards[2]);
+            let facing = open & e.gt(zero).bits();
+            if facing == 0 {
+                continue;
+            }
+            let es = e.store();
+            for lane in each(self.sees(l, &p, &towards, facing)) {
+                if let (Some(c), Some(&e)) = (light.get_mut(lane), es.get(lane)) {
+                    *c = c.add_scaled(e, lamp.colour);
+                }
+            }
+        }
+        light
+    }
+}
+
+/// [`render_row`] in the lanes `V`, if the format is theirs.
+fn row_in<R: Real, V: Lanes>(
+    tracer: &Tracer<'_, R>,
+    camera: &Camera<R>,
+    depth: u32,
+    y: u32,
+    row: &mut [Rgb8],
+) -> bool {
+    let (Some(job), Some(cam)) = (
+        Job::<R, V::Real>::new(tracer),
+        cast::<Camera<R>, Camera<V::Real>>(camera),
+    ) else {
+        return false;
+    };
+    let (half_width, half_height, focal) = cam.projection();
+    let one = <V::Real>::ONE;
+    let dz = V::splat(<V::Real>::from_i32(half_height.wrapping_sub(y as i32)));
+    let dy = V::splat(focal);
+    let mut chunks = row.chunks_exact_mut(V::N);
+    let mut x0 = 0_u32;
+    for pixels in &mut chunks {
+        // The camera: (x - W/2, f, H/2 - y), then `unit`: 0 + (1/sqrt(v.v)) v.
+        let mut xs = [<V::Real>::ZERO; MAX_LANES];
+        for (lane, d) in xs.iter_mut().enumerate().take(V::N) {
+            let x = x0.wrapping_add(lane as u32) as i32;
+            *d = <V::Real>::from_i32(x.wrapping_sub(half_width));
+        }
+        let dx = V::load(&xs);
+        let a = V::splat(one) / (dx * dx + dy * dy + dz * dz).sqrt();
+        let zero = V::splat(<V::Real>::ZERO);
+        let rays = Rays {
+            origin: [[<V::Real>::ZERO; MAX_LANES]; 3],
+            dir: [
+                (zero + a * dx).store(),
+                (zero + a * dy).store(),
+                (zero + a * dz).store(),
+            ],
+        };
+        let colours = job.trace::<V>(depth, &rays, (1 << V::N) - 1);
+        for (p, c) in pixels.iter_mut().zip(&colours) {
+            *p = Rgb8::new(c.x.quantise(), c.y.quantise(), c.z.quantise());
+        }
+        x0 = x0.wrapping_add(V::N as u32);
+    }
+    // The last pixels of a row whose width is not a multiple of the lanes.
+    for (pixel, x) in chunks.into_remainder().iter_mut().zip(x0..) {
+        let c = tracer.trace(depth, Vec3::ZERO, camera.ray_direction(x, y));
+        *pixel = Rgb8::new(c.x.quantise(), c.y.quantise(), c.z.quantise());
+    }
+    true
+}
+
+/// [`sees`] in the lanes `V`, if the format is theirs: `V::N` targets at a time.
+fn sees_in<R: Real, V: Lanes>(
+    tracer: &Tracer<'_, R>,
+    origin: Vec3<R>,
+    targets: &[usize; LIGHTS],
+    dirs: &[Vec3<R>; LIGHTS],
+    count: usize,
+) -> Option<u32> {
+    let job = Job::<R, V::Real>::new(tracer)?;
+    let origin = cast::<Vec3<R>, Vec3<V::Real>>(&origin)?;
+    let o = [V::splat(origin.x), V::splat(origin.y), V::splat(origin.z)];
+    let mut seen = 0_u32;
+    for start in (0..count.min(LIGHTS)).step_by(V::N) {
+        // `Tracer::sees` for each lane: the target's own root first ...
+        let mut goal = [<V::Real>::ZERO; MAX_LANES];
+        let mut rays = Rays::EMPTY;
+        let (mut alive, mut target) = (0_u32, [usize::MAX; MAX_LANES]);
+        for lane in 0..V::N.min(count - start) {
+            let (t, dir) = (*targets.get(start + lane)?, dirs.get(start + lane)?);
+            let dir = cast::<Vec3<R>, Vec3<V::Real>>(dir)?;
+            let sphere = job.sphere(t)?;
+            let u = sphere.minray_root(origin, dir, &job.rules, job.strategy);
+            if job.rules.accepts(u) && u < job.rules.initial_tmin {
+                alive |= 1 << lane;
+            }
+            *goal.get_mut(lane)? = u;
+            *target.get_mut(lane)? = t;
+            rays.set(lane, origin, dir);
+        }
+        let (_, dir) = rays.lanes::<V>();
+        let goal = V::load(&goal);
+        // ... then every other sphere: a later one blocks with a root <= the target's, an
+        // earlier one with a root < it (the first blocker decides).
+        for (index, sphere) in job.all() {
+            if alive == 0 {
+                break;
+            }
+            let (mut later, mut earlier) = (0_u32, 0_u32);
+            for (lane, &t) in target.iter().enumerate().take(V::N) {
+                later |= u32::from(index > t && t != usize::MAX) << lane;
+                earlier |= u32::from(index < t && t != usize::MAX) << lane;
+            }
+            if (later | earlier) & alive == 0 {
+                continue;
+            }
+            let v = job.root(sphere, &o, &dir);
+            let counts = job.accepts(v).bits();
+            let le = v.le(goal).bits();
+            let lt = v.lt(goal).bits();
+            alive &= !(counts & ((later & le) | (earlier & lt)));
+        }
+        seen |= alive << start;
+    }
+    Some(seen)
+}
 
 #[cfg(test)]
 mod tests {
@@ -348,6 +711,72 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Random scenes (spheres in front of and around the eye, some duplicated so roots tie,
+    /// mirrors, glass, lights, zero coefficients) give every pixel the bytes of
+    /// `Renderer::pixel` at depth 4: lanes whose trees part at every level.
+    fn random_scenes_equal_pixels<R: Real>() {
+        let mut state = 0x4d59_5df4_d0f3_3173_u64;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut rendered = 0;
+        for round in 0..12 {
+            let mut rows = [[0.0; 12]; 7];
+            for n in rows.iter_mut() {
+                let pick = |x: f64, p: f64| if x < p { 0.0 } else { x };
+                *n = [
+                    (next() - 0.5) * 6.0,
+                    next() * 12.0 - 2.0,
+                    (next() - 0.5) * 6.0,
+                    next(),
+                    next(),
+                    next(),
+                    0.3 + next() * 2.0,
+                    pick(next(), 0.3),
+                    pick(next(), 0.4),
+                    pick(next(), 0.5),
+                    pick(next(), 0.6),
+                    1.0 + next(),
+                ];
+            }
+            rows[6] = rows[round % 6];
+            let spheres = rows.map(|n| Sphere::<R>::from_f64(&Sphere::from_minray(n)));
+            let scene = Scene::new(&spheres, Vec3::from_f64(Vec3::new(0.02, 0.05, 0.1)), 60.0);
+            for variant in [Variant::Listing, Variant::Card] {
+                for hit_strategy in [HitStrategy::Original, HitStrategy::Robust] {
+                    let settings = Settings {
+                        width: 29,
+                        height: 13,
+                        depth: 4,
+                        variant,
+                        hit_strategy,
+                    };
+                    let Ok(r) = Renderer::new(&scene, &settings) else {
+                        continue; // a scene the checks refuse (too bright, say)
+                    };
+                    rendered += 1;
+                    let mut row = [Rgb8::default(); 29];
+                    for y in 0..13 {
+                        assert!(render_row(&r.tracer, &r.camera, r.depth, y, &mut row));
+                        for (x, p) in row.iter().enumerate() {
+                            assert_eq!(*p, r.pixel(x as u32, y), "round {round} {x},{y}");
+                        }
+                    }
+                }
+            }
+        }
+        assert!(rendered >= 24, "{rendered} scenes rendered");
+    }
+
+    #[test]
+    fn packets_equal_the_scalar_path_in_random_scenes() {
+        random_scenes_equal_pixels::<f64>();
+        random_scenes_equal_pixels::<f32>();
     }
 
     #[test]

@@ -142,14 +142,7 @@ impl<'s, R: Real> Renderer<'s, R> {
     /// the format and the target have SIMD lanes (feature `simd`).
     pub fn render_row(&self, y: u32, row: &mut [Rgb8]) -> Result<(), SceneError> {
         let row = self.row_slice(row)?;
-        #[cfg(all(
-            feature = "simd",
-            any(
-                target_feature = "sse2",
-                target_feature = "neon",
-                target_feature = "simd128"
-            )
-        ))]
+        #[cfg(feature = "simd")]
         if super::packet::render_row(&self.tracer, &self.camera, self.depth, y, row) {
             return Ok(());
         }

@@ -98,14 +98,7 @@ impl<'s, R: Real> Tracer<'s, R> {
     #[inline]
     fn light_at(&self, point: Vec3<R>, normal: Vec3<R>) -> Vec3<R> {
         let mut light = self.ambient;
-        #[cfg(all(
-            feature = "simd",
-            any(
-                target_feature = "sse2",
-                target_feature = "neon",
-                target_feature = "simd128"
-            )
-        ))]
+        #[cfg(feature = "simd")]
         if super::packet::sees(
             self,
             point,
