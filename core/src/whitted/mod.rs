@@ -13,14 +13,7 @@ mod object;
 mod renderer;
 mod sampling;
 mod shadow_cache;
-#[cfg(all(
-    feature = "simd",
-    any(
-        target_feature = "sse2",
-        target_feature = "neon",
-        target_feature = "simd128"
-    )
-))]
+#[cfg(feature = "simd")]
 mod shadow_packet;
 mod tracer;
 mod world;

@@ -21,7 +21,8 @@ use wide::{CmpEq, CmpGt, CmpLe, CmpLt, f32x8, f64x4};
 
 use super::object::Object;
 use super::tracer::PACKET;
-use crate::geom::Transform;
+use crate::accel::BoundingVolume;
+use crate::geom::{Aabb, SIMD_LANES, Transform};
 use crate::shapes::Shape;
 use crate::{Real, Vec3};
 
@@ -31,32 +32,146 @@ fn cast<S: Any + Copy, T: Any + Copy>(value: &S) -> Option<T> {
     (value as &dyn Any).downcast_ref::<T>().copied()
 }
 
-/// Which of the rays `origin + t dirs[i]`, `0 < t < t_max[i]`, for the lanes set in `open`,
-/// hit `object`: a bit per ray, or `None` when the object's shape or the format has no lane
-/// kernel (the caller then tests ray by ray).
-#[inline]
-pub(crate) fn hits<R: Real>(
-    object: &Object<'_, R>,
+/// `value` as a `&T`, when `T` is the type it has.
+#[inline(always)]
+fn cast_ref<S: Any, T: Any>(value: &S) -> Option<&T> {
+    (value as &dyn Any).downcast_ref::<T>()
+}
+
+/// A packet of shadow rays `origin + t dir[i]`, `0 < t < t_max[i]`, component by component:
+/// gathered once, then tested against every object.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Rays<R> {
     origin: Vec3<R>,
-    dirs: &[Vec3<R>; PACKET],
-    t_max: &[R; PACKET],
+    dir: [[R; PACKET]; 3],
+    t_max: [R; PACKET],
+}
+
+impl<R: Real> Rays<R> {
+    /// The rays from `origin` along `dirs[i]`, up to `t_max[i]`.
+    #[inline]
+    pub(crate) fn new(origin: Vec3<R>, dirs: &[Vec3<R>; PACKET], t_max: &[R; PACKET]) -> Self {
+        let mut dir = [[R::ZERO; PACKET]; 3];
+        for (lane, d) in dirs.iter().enumerate() {
+            for (axis, component) in dir.iter_mut().enumerate() {
+                if let Some(c) = component.get_mut(lane) {
+                    *c = d.axis(axis);
+                }
+            }
+        }
+        Self {
+            origin,
+            dir,
+            t_max: *t_max,
+        }
+    }
+}
+
+/// Which of `rays`, for the lanes set in `open`, hit `object`: a bit per ray, or `None` when
+/// the object's shape or the format has no lane kernel (the caller then tests ray by ray).
+#[inline]
+pub(crate) fn hits<R: Real>(object: &Object<'_, R>, rays: &Rays<R>, open: u32) -> Option<u32> {
+    if !SIMD_LANES {
+        return None;
+    }
+    hits_f64(object, rays, open).or_else(|| hits_f32(object, rays, open))
+}
+
+/// Which of the rays `origin + t dirs[i]`, `0 <= t <= t_max[i]`, for the lanes set in `open`,
+/// may meet `volume`: a superset of the lanes for which [`BoundingVolume::may_hit`] is true
+/// (so a lane left out cannot hit the object inside), or `None` when the volume is not a box
+/// or the format has no lanes (the caller then asks ray by ray).
+///
+/// Each lane computes the slabs of [`crate::accel::RayBox`] with its operations, then widens
+/// the interval by at least [`RayBox::interval`]'s slack: `|t| 2^-47 + 64` subnormal steps
+/// in `f64` (`|t| 2^-18 + 64` in `f32`) against its `|t| 16 eps + 4 ulp(t)`, and to infinity
+/// beyond half the largest value (where `ulp` may overflow). Rounding is monotonic, so a ray
+/// the scalar test lets through is let through here; what such a cull leaves in is tested
+/// by the object itself, so the answer of a shadow ray does not depend on it.
+///
+/// [`RayBox::interval`]: crate::accel::RayBox::interval
+#[inline]
+pub(crate) fn may_hit<R: Real>(
+    volume: &BoundingVolume<R>,
+    rays: &Rays<R>,
     open: u32,
 ) -> Option<u32> {
-    hits_f64(object, origin, dirs, t_max, open)
-        .or_else(|| hits_f32(object, origin, dirs, t_max, open))
+    let BoundingVolume::Box(b) = volume else {
+        return None;
+    };
+    if !SIMD_LANES {
+        return None;
+    }
+    may_hit_f64(b, rays, open).or_else(|| may_hit_f32(b, rays, open))
+}
+
+/// Lanes `shift .. shift + N` of the rays' directions (by component) and lengths.
+#[inline(always)]
+fn lanes_at<T: Copy + Default, const N: usize>(
+    rays: &Rays<T>,
+    shift: usize,
+) -> Option<([[T; N]; 3], [T; N])> {
+    let part = |a: &[T; PACKET]| -> Option<[T; N]> {
+        let mut out = [T::default(); N];
+        out.copy_from_slice(a.get(shift..shift + N)?);
+        Some(out)
+    };
+    let [x, y, z] = &rays.dir;
+    Some(([part(x)?, part(y)?, part(z)?], part(&rays.t_max)?))
 }
 
 /// One format's kernels: `$real` scalars in `$lanes` vectors of `$n` lanes.
 macro_rules! shadow_kernel {
-    ($hits:ident, $real:ty, $lanes:ty, $n:literal) => {
-        fn $hits<R: Real>(
-            object: &Object<'_, R>,
-            origin: Vec3<R>,
-            dirs: &[Vec3<R>; PACKET],
-            t_max: &[R; PACKET],
-            open: u32,
-        ) -> Option<u32> {
-            let origin = cast::<Vec3<R>, Vec3<$real>>(&origin)?;
+    ($hits:ident, $may_hit:ident, $real:ty, $lanes:ty, $n:literal, $scale:expr) => {
+        fn $may_hit<R: Real>(b: &Aabb<R>, rays: &Rays<R>, open: u32) -> Option<u32> {
+            let b = cast::<Aabb<R>, Aabb<$real>>(b)?;
+            let rays = cast_ref::<Rays<R>, Rays<$real>>(rays)?;
+            let origin = rays.origin;
+            let zero = <$lanes>::splat(0.0);
+            let one = <$lanes>::splat(1.0);
+            let scale = <$lanes>::splat($scale);
+            let tiny = <$lanes>::splat(<$real>::from_bits(64));
+            let huge = <$lanes>::splat(<$real>::MAX / 2.0);
+            let inf = <$lanes>::splat(<$real>::INFINITY);
+            let mut found = 0_u32;
+            for shift in (0..PACKET).step_by($n) {
+                if (open >> shift) & ((1_u32 << $n) - 1) == 0 {
+                    continue;
+                }
+                let (d, tm) = lanes_at::<$real, $n>(rays, shift)?;
+                // `RayBox::slabs`: (lo - o) / d and (hi - o) / d, ordered by the sign of 1/d,
+                // a NaN never taken.
+                let mut enter = -inf;
+                let mut exit = inf;
+                for (axis, d) in d.iter().enumerate() {
+                    let inv = one / <$lanes>::from(*d);
+                    let o = origin.axis(axis);
+                    let lo = <$lanes>::splat(b.min.axis(axis) - o) * inv;
+                    let hi = <$lanes>::splat(b.max.axis(axis) - o) * inv;
+                    let negative = inv.cmp_lt(zero);
+                    let near = negative.blend(hi, lo);
+                    let far = negative.blend(lo, hi);
+                    enter = near.cmp_gt(enter).blend(near, enter);
+                    exit = far.cmp_lt(exit).blend(far, exit);
+                }
+                // Widened by at least the scalar slack, then clipped to [0, t_max].
+                let finite = |t: $lanes| (t - t).cmp_eq(zero);
+                let slack = |t: $lanes| t.abs() * scale + tiny;
+                let far_out = |t: $lanes| t.abs().cmp_gt(huge);
+                let enter =
+                    finite(enter).blend(far_out(enter).blend(-inf, enter - slack(enter)), enter);
+                let exit = finite(exit).blend(far_out(exit).blend(inf, exit + slack(exit)), exit);
+                let tm = <$lanes>::from(tm);
+                let enter = enter.cmp_gt(zero).blend(enter, zero);
+                let exit = exit.cmp_lt(tm).blend(exit, tm);
+                found |= ((enter.cmp_le(exit).move_mask() as u32) << shift) & open;
+            }
+            Some(found)
+        }
+
+        fn $hits<R: Real>(object: &Object<'_, R>, rays: &Rays<R>, open: u32) -> Option<u32> {
+            let rays = cast_ref::<Rays<R>, Rays<$real>>(rays)?;
+            let origin = rays.origin;
             let transform = match &object.transform {
                 None => None,
                 Some(t) => Some(cast::<Transform<R>, Transform<$real>>(t)?),
@@ -79,24 +194,11 @@ macro_rules! shadow_kernel {
                 _ => return None,
             };
             let mut found = 0_u32;
-            for (start, (dirs, t_max)) in dirs
-                .chunks_exact($n)
-                .zip(t_max.chunks_exact($n))
-                .enumerate()
-            {
-                let shift = start * $n;
+            for shift in (0..PACKET).step_by($n) {
                 if (open >> shift) & ((1_u32 << $n) - 1) == 0 {
                     continue;
                 }
-                let mut d = [[0.0 as $real; $n]; 3];
-                let mut tm = [0.0 as $real; $n];
-                for lane in 0..$n {
-                    let dir = cast::<Vec3<R>, Vec3<$real>>(dirs.get(lane)?)?;
-                    d[0][lane] = dir.x;
-                    d[1][lane] = dir.y;
-                    d[2][lane] = dir.z;
-                    tm[lane] = cast::<R, $real>(t_max.get(lane)?)?;
-                }
+                let (d, tm) = lanes_at::<$real, $n>(rays, shift)?;
                 let mut dir = [
                     <$lanes>::from(d[0]),
                     <$lanes>::from(d[1]),
@@ -170,8 +272,16 @@ macro_rules! shadow_kernel {
     };
 }
 
-shadow_kernel!(hits_f64, f64, f64x4, 4);
-shadow_kernel!(hits_f32, f32, f32x8, 8);
+// The cull's widening: 32 eps per unit of |t| (2^-47 in f64, 2^-18 in f32).
+shadow_kernel!(
+    hits_f64,
+    may_hit_f64,
+    f64,
+    f64x4,
+    4,
+    1.0 / 140_737_488_355_328.0
+);
+shadow_kernel!(hits_f32, may_hit_f32, f32, f32x8, 8, 1.0 / 262_144.0);
 
 #[cfg(test)]
 mod tests {
@@ -222,7 +332,7 @@ mod tests {
             }
             let open = (round as u32).wrapping_mul(2_654_435_761) >> 24 | 1;
             for object in &objects {
-                let lanes = hits(object, origin, &dirs, &t_max, open).unwrap();
+                let lanes = hits(object, &Rays::new(origin, &dirs, &t_max), open).unwrap();
                 for (i, (&d, &t)) in dirs.iter().zip(&t_max).enumerate() {
                     let expected =
                         open >> i & 1 == 1 && object.hits(&Ray::new(origin, d), R::ZERO, t);
@@ -230,6 +340,75 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The lane-wise cull lets through every ray the scalar `BoundingVolume::may_hit` lets
+    /// through (it may let through more), for boxes flat and not, rays grazing their faces
+    /// and starting on them, in both formats.
+    fn cull_keeps_what_the_scalar_cull_keeps<R: Real>() {
+        let r = R::from_f64;
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut kept, mut scalar_kept) = (0_u32, 0_u32);
+        for round in 0..3000 {
+            let lo = [next() - 0.5, next() - 0.5, 1.985 * next()];
+            let flat = round % 3 == 0;
+            let hi = [
+                lo[0] + next(),
+                lo[1] + next(),
+                if flat { lo[2] } else { lo[2] + next() },
+            ];
+            let b = Aabb::new(
+                Vec3::new(r(lo[0]), r(lo[1]), r(lo[2])),
+                Vec3::new(r(hi[0]), r(hi[1]), r(hi[2])),
+            );
+            let volume = BoundingVolume::Box(b);
+            let mut coord = |c: f64| {
+                if next() < 0.1 {
+                    c
+                } else {
+                    (next() - 0.5) * 3.0
+                }
+            };
+            let origin = Vec3::new(r(coord(lo[0])), r(coord(hi[1])), r(coord(lo[2])));
+            let mut dirs = [Vec3::ZERO; PACKET];
+            let mut t_max = [R::ZERO; PACKET];
+            for (d, t) in dirs.iter_mut().zip(t_max.iter_mut()) {
+                let mut c = || if next() < 0.1 { 0.0 } else { next() - 0.5 };
+                *d = Vec3::new(r(c()), r(c()), r(c()));
+                *t = r(next() * 4.0);
+            }
+            let open = (round as u32).wrapping_mul(2_654_435_761) >> 24 | 1;
+            let lanes = may_hit(&volume, &Rays::new(origin, &dirs, &t_max), open).unwrap();
+            assert_eq!(lanes & !open, 0);
+            for (i, (&d, &t)) in dirs.iter().zip(&t_max).enumerate() {
+                if open >> i & 1 == 1 && volume.may_hit(&Ray::new(origin, d), R::ZERO, t) {
+                    scalar_kept += 1;
+                    assert_eq!(lanes >> i & 1, 1, "{b:?} {origin:?} {d:?} {t:?}");
+                }
+            }
+            kept += lanes.count_ones();
+        }
+        // A cull, not a pass-through: it drops about what the scalar one drops.
+        assert!(
+            kept < scalar_kept + scalar_kept / 50 + 10,
+            "{kept} {scalar_kept}"
+        );
+    }
+
+    #[test]
+    fn cull_lanes_keep_the_scalar_cull_f64() {
+        cull_keeps_what_the_scalar_cull_keeps::<f64>();
+    }
+
+    #[test]
+    fn cull_lanes_keep_the_scalar_cull_f32() {
+        cull_keeps_what_the_scalar_cull_keeps::<f32>();
     }
 
     #[test]

@@ -450,6 +450,8 @@ impl<'w, R: Real> Tracer<'w, R> {
             .into_iter()
             .chain((0..objects.len()).filter(|&i| Some(i) != last));
         let (mut open, mut blocked) = (open, 0_u32);
+        #[cfg(feature = "simd")]
+        let rays = super::shadow_packet::Rays::new(p, dirs, dists);
         for i in order {
             if open == 0 {
                 break;
@@ -457,31 +459,29 @@ impl<'w, R: Real> Tracer<'w, R> {
             let Some(object) = objects.get(i) else {
                 continue;
             };
-            #[cfg(all(
-                feature = "simd",
-                any(
-                    target_feature = "sse2",
-                    target_feature = "neon",
-                    target_feature = "simd128"
-                )
-            ))]
-            let packet = super::shadow_packet::hits(object, p, dirs, dists, open);
-            #[cfg(not(all(
-                feature = "simd",
-                any(
-                    target_feature = "sse2",
-                    target_feature = "neon",
-                    target_feature = "simd128"
-                )
-            )))]
+            #[cfg(feature = "simd")]
+            let packet = super::shadow_packet::hits(object, &rays, open);
+            #[cfg(not(feature = "simd"))]
             let packet = None;
             let hit = packet.unwrap_or_else(|| {
-                // Ray by ray, each first against the object's culling box, if it has one.
+                // Ray by ray, each first against the object's culling box, if it has one
+                // (all lanes at once where the box has lanes: `shadow_packet::may_hit`).
+                #[cfg(feature = "simd")]
+                let lanes = match self.culls.get(i) {
+                    Some(Some(volume)) => super::shadow_packet::may_hit(volume, &rays, open),
+                    _ => None,
+                };
+                #[cfg(not(feature = "simd"))]
+                let lanes = None;
+                let (open, culled) = match lanes {
+                    Some(lanes) => (lanes, true),
+                    None => (open, false),
+                };
                 let mut hit = 0;
                 for (lane, (&l, &dist)) in dirs.iter().zip(dists).enumerate() {
                     let ray = Ray::new(p, l);
                     if open >> lane & 1 == 1
-                        && !self.culled(i, &ray, dist)
+                        && (culled || !self.culled(i, &ray, dist))
                         && object.hits(&ray, R::ZERO, dist)
                     {
                         hit |= 1 << lane;
