@@ -13,6 +13,11 @@
 #   C_ONLY=1              skip the Rust build and commands (tests the C half alone)
 #   NO_BUILD=1            use the release binary as it is (no cargo build)
 #   NO_HYPERFINE=1        use the bash loop even if hyperfine is installed
+#   NATIVE=0              skip the second build with RUSTFLAGS="-C target-cpu=native"
+#                         (the C is built with -march=native; default: build and time both)
+#   NATIVE_TARGET_DIR=DIR cargo's target directory for that build (default: <repo>/target-native)
+#   BASELINE=BIN          also time this cardray binary (say, a copy of the release binary
+#                         before a change: before and after side by side in one run)
 set -euo pipefail
 
 die() {
@@ -29,6 +34,10 @@ WARMUP=${WARMUP:-2}
 C_SRC=$SHARED/reference/minray.c
 SCENE=$ROOT/examples/scenes/minray.h
 CARDRAY=$TARGET/release/cardray
+NATIVE=${NATIVE:-1}
+NATIVE_TARGET=${NATIVE_TARGET_DIR:-$ROOT/target-native}
+NATIVE_CARDRAY=$NATIVE_TARGET/release/cardray
+BASELINE=${BASELINE:-}
 REPORT=$OUT/bench-vs-c.md
 
 mkdir -p "$OUT"
@@ -61,7 +70,20 @@ elif [[ -z ${C_ONLY:-} ]]; then
     (cd "$ROOT" && CARGO_TARGET_DIR=$TARGET cargo build --release -p cardray-host) \
         || die "cargo build --release -p cardray-host failed"
     [[ -x $CARDRAY ]] || die "cargo built, but $CARDRAY is missing"
+    if [[ $NATIVE != 0 ]]; then
+        # Rust never contracts a * b + c into an FMA, so this build keeps the bytes (the
+        # check below proves it for this picture); it only gets wider registers (AVX2).
+        echo "building Rust: RUSTFLAGS='-C target-cpu=native' cargo build --release -p cardray-host (target dir $NATIVE_TARGET)" >&2
+        (cd "$ROOT" && CARGO_TARGET_DIR=$NATIVE_TARGET RUSTFLAGS="-C target-cpu=native" \
+            cargo build --release -p cardray-host) \
+            || die "cargo build --release -p cardray-host with target-cpu=native failed"
+        [[ -x $NATIVE_CARDRAY ]] || die "cargo built, but $NATIVE_CARDRAY is missing"
+    fi
 fi
+if [[ -z ${C_ONLY:-} && $NATIVE != 0 && ! -x $NATIVE_CARDRAY ]]; then
+    die "$NATIVE_CARDRAY is missing (build it, leave NO_BUILD unset, or set NATIVE=0)"
+fi
+[[ -z $BASELINE || -x $BASELINE ]] || die "BASELINE=$BASELINE is not an executable"
 
 # ---- commands ---------------------------------------------------------------------------
 NAMES=("C minray (cc -O3 -march=native)" "C minray (+ -ffp-contract=off)"
@@ -72,6 +94,16 @@ if [[ -z ${C_ONLY:-} ]]; then
     NAMES+=("cardray render, f64" "cardray render, f32")
     CMDS+=("'$CARDRAY' render '$SCENE' -o '$TMP/out.ppm'"
         "'$CARDRAY' render '$SCENE' -o '$TMP/out.ppm' --real f32")
+    if [[ $NATIVE != 0 ]]; then
+        NAMES+=("cardray render, f64, target-cpu=native" "cardray render, f32, target-cpu=native")
+        CMDS+=("'$NATIVE_CARDRAY' render '$SCENE' -o '$TMP/out.ppm'"
+            "'$NATIVE_CARDRAY' render '$SCENE' -o '$TMP/out.ppm' --real f32")
+    fi
+    if [[ -n $BASELINE ]]; then
+        NAMES+=("baseline cardray, f64" "baseline cardray, f32")
+        CMDS+=("'$BASELINE' render '$SCENE' -o '$TMP/out.ppm'"
+            "'$BASELINE' render '$SCENE' -o '$TMP/out.ppm' --real f32")
+    fi
 fi
 
 # ---- same picture? ----------------------------------------------------------------------
@@ -125,6 +157,18 @@ if [[ -z ${C_ONLY:-} ]]; then
     DETAIL="cardray f64 vs C -march=native (FMA-contracted): $(differ "$TMP/minray-c.rgb" "$TMP/f64.rgb")
 cardray f32 vs C -ffp-contract=off: $(differ "$TMP/minray-c-nofma.rgb" "$TMP/f32.rgb") (f32 is not meant to match)
 $DETAIL"
+    if [[ $NATIVE != 0 ]]; then
+        for real in f64 f32; do
+            "$NATIVE_CARDRAY" render "$SCENE" -o "$TMP/native-$real.ppm" --real "$real" \
+                || die "'$NATIVE_CARDRAY render $SCENE -o ... --real $real' failed"
+            ppm_pixels "$TMP/native-$real.ppm" "$TMP/native-$real.rgb"
+        done
+        NATIVE_IDENT=$(differ "$TMP/minray-c-nofma.rgb" "$TMP/native-f64.rgb")
+        DETAIL="cardray f64 built with target-cpu=native vs C -ffp-contract=off: $NATIVE_IDENT
+cardray f32 built with target-cpu=native vs the portable build's f32: $(differ "$TMP/f32.rgb" "$TMP/native-f32.rgb")
+$DETAIL"
+        [[ $NATIVE_IDENT == yes ]] || IDENT="$IDENT; target-cpu=native build: $NATIVE_IDENT"
+    fi
 fi
 
 # ---- timing -----------------------------------------------------------------------------

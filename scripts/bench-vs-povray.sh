@@ -14,6 +14,11 @@
 #   RUNS=N WARMUP=N       runs per command (default 3) and hyperfine warm-up runs (default 0)
 #   NO_BUILD=1            use the release binary as it is (no cargo build)
 #   NO_HYPERFINE=1        use the bash loop even if hyperfine is installed
+#   NATIVE=1              also build with RUSTFLAGS="-C target-cpu=native" (into
+#                         NATIVE_TARGET_DIR, default <repo>/target-native) and time that too
+#                         (Debian's POV-Ray is a generic x86-64 build; default: not)
+#   BASELINE=BIN          also time this cardray binary (say, a copy of the release binary
+#                         before a change: before and after side by side in one run)
 # POV-Ray is Debian's `povray` package (apt-get install povray). Exits non-zero when a build
 # or a render fails; skips (exit 0, with a message) when ../shared or povray is missing.
 set -euo pipefail
@@ -33,6 +38,10 @@ WARMUP=${WARMUP:-0}
 POV=$SHARED/reference/cornell.pov
 SCENE=$ROOT/examples/scenes/cornell.toml
 CARDRAY=$TARGET/release/cardray
+NATIVE=${NATIVE:-0}
+NATIVE_TARGET=${NATIVE_TARGET_DIR:-$ROOT/target-native}
+NATIVE_CARDRAY=$NATIVE_TARGET/release/cardray
+BASELINE=${BASELINE:-}
 REPORT=$OUT/bench-vs-povray.md
 
 if [[ ! -f $POV ]]; then
@@ -54,8 +63,16 @@ if [[ -z ${NO_BUILD:-} ]]; then
     echo "building Rust: cargo build --release -p cardray-host (target dir $TARGET)" >&2
     (cd "$ROOT" && CARGO_TARGET_DIR=$TARGET cargo build --release -p cardray-host) \
         || die "cargo build --release -p cardray-host failed"
+    if [[ $NATIVE != 0 ]]; then
+        echo "building Rust: RUSTFLAGS='-C target-cpu=native' cargo build --release -p cardray-host (target dir $NATIVE_TARGET)" >&2
+        (cd "$ROOT" && CARGO_TARGET_DIR=$NATIVE_TARGET RUSTFLAGS="-C target-cpu=native" \
+            cargo build --release -p cardray-host) \
+            || die "cargo build --release -p cardray-host with target-cpu=native failed"
+    fi
 fi
 [[ -x $CARDRAY ]] || die "$CARDRAY is missing (build it, or leave NO_BUILD unset)"
+[[ $NATIVE == 0 || -x $NATIVE_CARDRAY ]] || die "$NATIVE_CARDRAY is missing (build it, or leave NO_BUILD unset)"
+[[ -z $BASELINE || -x $BASELINE ]] || die "BASELINE=$BASELINE is not an executable"
 
 # ---- commands ---------------------------------------------------------------------------
 # The header's line: "// Render: povray +Icornell.pov +Ocornell-pov.png +W512 ... +WT1".
@@ -75,10 +92,24 @@ POV_CMD="povray ${ARGS[*]@Q} 2>/dev/null"
 RUST_CMD="'$CARDRAY' render '$SCENE' -o '$TMP/cornell.png' --threads $THREADS 2>/dev/null"
 NAMES=("POV-Ray $(povray --version 2>&1 | grep -m1 -o 'POV-Ray [0-9.]*' | cut -d' ' -f2), cornell.pov" "cardray render cornell.toml, f64")
 CMDS=("$POV_CMD" "$RUST_CMD")
+if [[ $NATIVE != 0 ]]; then
+    NAMES+=("cardray, f64, target-cpu=native")
+    CMDS+=("'$NATIVE_CARDRAY' render '$SCENE' -o '$TMP/cornell-native.png' --threads $THREADS 2>/dev/null")
+fi
+if [[ -n $BASELINE ]]; then
+    NAMES+=("baseline cardray, f64")
+    CMDS+=("'$BASELINE' render '$SCENE' -o '$TMP/cornell-baseline.png' --threads $THREADS 2>/dev/null")
+fi
 
 echo "checking that both render: ${CMDS[0]}" >&2
 bash -c "${CMDS[0]}" || die "POV-Ray failed on $POV"
-bash -c "${CMDS[1]}" || die "cardray failed on $SCENE"
+for ((i = 1; i < ${#CMDS[@]}; i++)); do
+    bash -c "${CMDS[$i]}" || die "${NAMES[$i]} failed on $SCENE"
+done
+# Every cardray build must make the same picture.
+for other in "$TMP"/cornell-native.png "$TMP"/cornell-baseline.png; do
+    [[ ! -f $other ]] || cmp -s "$TMP/cornell.png" "$other" || die "$other differs from $TMP/cornell.png"
+done
 
 # ---- timing -----------------------------------------------------------------------------
 # Wall time (median) and CPU time (user + system, mean): on a loaded machine the CPU time is
