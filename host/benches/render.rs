@@ -5,8 +5,9 @@
 //!   number format with its default [`minray::HitStrategy`] (`f64`: `Original`, `f32`: `Robust`).
 //! - `card_32/f64`: the same scene with the 1987 card's constants at 32x32.
 //! - `listing_512_rows/f64` and `/f32`: `listing_512` row by row through
-//!   [`minray::Renderer::render_row`], the path `cardray render` takes: camera rays in SIMD
-//!   packets with the core's feature `simd` (the same bytes; the checksums are compared).
+//!   [`minray::Renderer::render_row`], the path `cardray render` takes: with the core's
+//!   feature `simd`, neighbouring pixels' rays (camera, reflected, refracted and shadow rays)
+//!   in SIMD packets (the same bytes; the checksums are compared).
 //!
 //! Every pixel is folded into a checksum that goes through [`black_box`], so the render
 //! cannot be optimised away; the only pixel memory is one 512-pixel row buffer.
@@ -70,7 +71,7 @@ fn rows_checksum<R: Real>(scene: &minray::Scene<'_, R>, settings: &minray::Setti
     checksum
 }
 
-/// `listing_512_rows`: `listing_512` through the row path (packets of camera rays).
+/// `listing_512_rows`: `listing_512` through the row path (packets of rays of neighbouring pixels).
 fn listing_512_rows(c: &mut Criterion) {
     let scene64 = minray::Scene::new(&SPHERES, Vec3::new(AMBIENT, AMBIENT, AMBIENT), AOV);
     let settings64 = minray::Settings::square::<f64>(SIZE, DEPTH, minray::Variant::Listing);

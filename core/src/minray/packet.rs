@@ -22,7 +22,7 @@
 //! types are picked by [`core::any::Any`] on the format, which costs nothing once compiled.
 
 use core::any::Any;
-use core::ops::{Add, BitAnd, Div, Mul, Sub};
+use core::ops::{Add, BitAnd, Div, Mul, Neg, Sub};
 
 use wide::{CmpGe, CmpGt, CmpLe, CmpLt, f32x8, f64x4};
 
@@ -92,6 +92,7 @@ trait Lanes:
     + Sub<Output = Self>
     + Mul<Output = Self>
     + Div<Output = Self>
+    + Neg<Output = Self>
     + BitAnd<Output = Self>
 {
     /// The scalar of a lane.
@@ -400,10 +401,11 @@ impl<'s, T: Real, R: Real + 'static> Job<'s, T, R> {
             HitStrategy::Original => point,
             HitStrategy::Robust => offset_point(point, side),
         };
+        // Which lanes hit a surface that is more than a light (the rest are done), and the
+        // centre of each one's sphere ...
+        let mut centres = Rays::EMPTY;
         for lane in each(open) {
-            let (Some(c), Some(&index), Some(&t)) =
-                (colour.get_mut(lane), best.get(lane), tmin.get(lane))
-            else {
+            let (Some(c), Some(&index)) = (colour.get_mut(lane), best.get(lane)) else {
                 continue;
             };
             let Some(s) = self.sphere(index) else {
@@ -415,29 +417,68 @@ impl<'s, T: Real, R: Real + 'static> Job<'s, T, R> {
             if m.diffuse == R::ZERO && m.specular == R::ZERO && m.transmission == R::ZERO {
                 continue;
             }
-            let (o, d) = rays.get(lane);
-            let mut e = m.refractive_index;
-            let p = o.add_scaled(t, d);
-            let mut n = (s.centre - p).unit();
-            let mut k = -d.dot(n);
-            if k < R::ZERO {
-                n = n.negated();
-                e = R::ONE / e;
-                k = -k;
+            if let Some(sp) = sphere.get_mut(lane) {
+                *sp = Some(s);
             }
-            if let (Some(sp), Some(pp), Some(np), Some(op), Some(kp), Some(ep)) = (
-                sphere.get_mut(lane),
-                point.get_mut(lane),
-                normal.get_mut(lane),
-                outside.get_mut(lane),
-                cos.get_mut(lane),
-                eta.get_mut(lane),
-            ) {
-                (*sp, *pp, *np, *op, *kp, *ep) = (Some(s), p, n, leave(p, n), k, e);
-            }
+            centres.set(lane, s.centre, Vec3::ZERO);
             live |= 1 << lane;
             if m.diffuse != R::ZERO {
                 lit |= 1 << lane;
+            }
+        }
+        if live == 0 {
+            return colour;
+        }
+        // ... then, in lanes, the hit point `o + t d`, the unit normal toward the centre
+        // `0 + (1/sqrt(v.v)) v`, `cos = -(d.n)`, and both turned round where `cos < 0`
+        // (`n = 0 + (-1) n`, `cos = -cos`).
+        {
+            let (o, d) = rays.lanes::<V>();
+            let (c, _) = centres.lanes::<V>();
+            let t = V::load(tmin);
+            let zero = V::splat(R::ZERO);
+            let p = [o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]];
+            let v = [c[0] - p[0], c[1] - p[1], c[2] - p[2]];
+            let a = V::splat(R::ONE) / (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let n = [zero + a * v[0], zero + a * v[1], zero + a * v[2]];
+            let k = -(d[0] * n[0] + d[1] * n[1] + d[2] * n[2]);
+            let inside = k.lt(zero);
+            let minus = V::splat(-R::ONE);
+            let n = n.map(|x| inside.select(zero + minus * x, x));
+            let k = inside.select(-k, k);
+            let inside = inside.bits();
+            let (p, n, k) = (p.map(V::store), n.map(V::store), k.store());
+            for lane in each(live) {
+                let at = |v: &[[R; MAX_LANES]; 3]| {
+                    let c = |axis: &[R; MAX_LANES]| axis.get(lane).copied().unwrap_or(R::ZERO);
+                    Vec3::new(c(&v[0]), c(&v[1]), c(&v[2]))
+                };
+                let (pl, nl) = (at(&p), at(&n));
+                if let (
+                    Some(Some(s)),
+                    Some(pp),
+                    Some(np),
+                    Some(op),
+                    Some(kp),
+                    Some(ep),
+                    Some(&kl),
+                ) = (
+                    sphere.get(lane),
+                    point.get_mut(lane),
+                    normal.get_mut(lane),
+                    outside.get_mut(lane),
+                    cos.get_mut(lane),
+                    eta.get_mut(lane),
+                    k.get(lane),
+                ) {
+                    let ir = s.material.refractive_index;
+                    let e = if inside >> lane & 1 == 1 {
+                        R::ONE / ir
+                    } else {
+                        ir
+                    };
+                    (*pp, *np, *op, *kp, *ep) = (pl, nl, leave(pl, nl), kl, e);
+                }
             }
         }
         if lit != 0 {
@@ -456,7 +497,7 @@ impl<'s, T: Real, R: Real + 'static> Job<'s, T, R> {
                 }
             }
         }
-        if level == 0 || live == 0 {
+        if level == 0 {
             return colour;
         }
         // The reflected rays, then the refracted ones, each lane's in the scalar order.

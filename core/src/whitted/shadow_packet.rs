@@ -174,7 +174,7 @@ macro_rules! shadow_kernel {
             let origin = rays.origin;
             let transform = match &object.transform {
                 None => None,
-                Some(t) => Some(cast::<Transform<R>, Transform<$real>>(t)?),
+                Some(t) => Some(cast_ref::<Transform<R>, Transform<$real>>(t)?),
             };
             enum Kind {
                 Plane(Vec3<$real>, Vec3<$real>),
@@ -205,7 +205,7 @@ macro_rules! shadow_kernel {
                     <$lanes>::from(d[2]),
                 ];
                 let mut o = origin;
-                if let Some(t) = &transform {
+                if let Some(t) = transform {
                     // `Transform::ray_to_local`: `M o + t` once, `M d` per lane.
                     let m = t.to_local();
                     o = m.apply_point(origin);
