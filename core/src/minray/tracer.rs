@@ -131,23 +131,9 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
     fn light_at(&self, point: Vec3<R>, normal: Vec3<R>) -> Vec3<R> {
         let mut light = self.ambient;
         // The packets test shadow rays without telling anyone: only a silent tracer uses them.
-        #[cfg(all(
-            feature = "simd",
-            any(
-                target_feature = "sse2",
-                target_feature = "neon",
-                target_feature = "simd128"
-            )
-        ))]
+        #[cfg(feature = "simd")]
         let silent = self.observed(Silent);
-        #[cfg(all(
-            feature = "simd",
-            any(
-                target_feature = "sse2",
-                target_feature = "neon",
-                target_feature = "simd128"
-            )
-        ))]
+        #[cfg(feature = "simd")]
         if !O::ACTIVE
             && super::packet::sees(
                 &silent,
