@@ -5,6 +5,15 @@
 //! [`Fast<T>`] (feature `fast-math`) wraps any of them with approximate square roots.
 //! Nothing here knows a renderer. `docs/number-formats.md` compares the formats.
 
+#[cfg(any(
+    test,
+    all(
+        feature = "compact",
+        not(feature = "libm-sqrt"),
+        not(all(target_arch = "arm", target_abi = "eabihf"))
+    )
+))]
+mod digit_sqrt;
 mod exact_tan;
 #[cfg(feature = "fast-math")]
 mod fast;

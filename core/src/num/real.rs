@@ -165,7 +165,10 @@ macro_rules! ieee_methods {
                 0
             }
         }
-        #[inline]
+        // Feature `compact`: one copy, called for each coordinate (on a soft-float part the
+        // three inlined copies of its comparisons, products and conversions cost flash).
+        #[cfg_attr(not(feature = "compact"), inline)]
+        #[cfg_attr(feature = "compact", inline(never))]
         fn offset_from_surface(self, normal: Self) -> Self {
             // Wächter and Binder's constants (Ray Tracing Gems ch. 6) are for f32; for f64
             // the integer step stays 256 ULPs and the near-zero step shrinks by the ratio of
@@ -261,11 +264,21 @@ impl Real for f32 {
     }
     #[inline]
     fn sqrt(self) -> Self {
-        // Arm hard-float targets have the FPU's VSQRT.F32; it and libm are both correctly
-        // rounded, so the choice changes speed, not bits (see `hw_sqrt`).
+        // Arm hard-float targets have the FPU's VSQRT.F32; elsewhere feature `compact`
+        // computes it digit by digit (`digit_sqrt`: less flash than libm's table). All three
+        // are correctly rounded, so the choice changes speed and size, not bits.
         #[cfg(all(target_arch = "arm", target_abi = "eabihf", not(feature = "libm-sqrt")))]
         return super::hw_sqrt::sqrtf(self);
-        #[cfg(not(all(target_arch = "arm", target_abi = "eabihf", not(feature = "libm-sqrt"))))]
+        #[cfg(all(
+            feature = "compact",
+            not(feature = "libm-sqrt"),
+            not(all(target_arch = "arm", target_abi = "eabihf"))
+        ))]
+        return super::digit_sqrt::sqrtf(self);
+        #[cfg(not(any(
+            all(target_arch = "arm", target_abi = "eabihf", not(feature = "libm-sqrt")),
+            all(feature = "compact", not(feature = "libm-sqrt"))
+        )))]
         libm::sqrtf(self)
     }
     #[inline]

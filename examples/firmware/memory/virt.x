@@ -13,3 +13,10 @@ REGION_ALIAS("REGION_DATA", RAM);
 REGION_ALIAS("REGION_BSS", RAM);
 REGION_ALIAS("REGION_HEAP", RAM);
 REGION_ALIAS("REGION_STACK", RAM);
+
+/* The firmware aborts on a panic and never unwinds: the unwind tables of the precompiled
+   core and compiler_builtins (which riscv-rt's link.x would place in flash) are dropped. */
+SECTIONS
+{
+  /DISCARD/ : { *(.eh_frame) *(.eh_frame_hdr) }
+}

@@ -17,7 +17,7 @@ pub(crate) fn exit(code: i32) -> ! {
 
 /// The square root the renderer uses on this target for the number format named `real`
 /// (`Real::NAME`; the same choice as `cardray-core`'s `real.rs`, `fixed.rs` and
-/// `fast_math.rs`).
+/// `fast.rs`, with the features Cargo.toml turns on).
 pub(crate) fn sqrt_name(real: &str) -> &'static str {
     if real.starts_with("fast") {
         // micromath's first guess, then three Newton steps, in the format's arithmetic.
@@ -34,6 +34,9 @@ pub(crate) fn sqrt_name(real: &str) -> &'static str {
         "vsqrt.f32"
     } else if cfg!(all(feature = "vsqrt-f64", not(feature = "libm-sqrt"))) && real == "f64" {
         "vsqrt.f64"
+    } else if cfg!(all(not(target_abi = "eabihf"), not(feature = "libm-sqrt"))) && real == "f32" {
+        // The core's `compact` (Cargo.toml): digit by digit, the same bits as libm.
+        "digits"
     } else {
         "libm"
     }

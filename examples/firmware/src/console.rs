@@ -1,6 +1,7 @@
 //! Semihosting output without `core::fmt`: the PPM stream on stdout, `key: value` lines on
 //! stderr. Formatting numbers by hand keeps `core::fmt` (a few KB of flash, and panicking
-//! paths) out of the firmware.
+//! paths) out of the firmware; writing each part of a line as it is (no line buffer) keeps
+//! out `memcpy` and `memset` (about 1 KB on the Cortex-M0).
 
 use semihosting::io;
 
@@ -28,20 +29,26 @@ impl Stdout {
     }
 }
 
-/// Writes `bytes` to the semihosting stderr, ignoring failure (there is nowhere to report it).
-pub(crate) fn raw_error(bytes: &[u8]) {
+/// Writes `parts` one after another to the semihosting stderr, ignoring failure (there is
+/// nowhere to report it). The parts are written as they are: no line buffer to fill, copy
+/// or clear, which keeps `memcpy` and `memset` out of a small firmware.
+#[inline(never)]
+pub(crate) fn error_parts(parts: &[&[u8]]) {
     if let Ok(mut err) = io::stderr() {
-        let _ = write_all(&mut err, bytes);
+        for part in parts {
+            let _ = write_all(&mut err, part);
+        }
     }
+}
+
+/// Writes `bytes` to the semihosting stderr, ignoring failure.
+pub(crate) fn raw_error(bytes: &[u8]) {
+    error_parts(&[bytes]);
 }
 
 /// `prefix message\n` on stderr.
 pub(crate) fn error(prefix: &[u8], message: &[u8]) {
-    let mut line = Line::new();
-    line.text(prefix);
-    line.text(message);
-    line.text(b"\n");
-    raw_error(line.as_bytes());
+    error_parts(&[prefix, message, b"\n"]);
 }
 
 /// 10^19 down to 1: the place values of a `u64` in decimal.
@@ -55,52 +62,35 @@ const POWERS_OF_TEN: [u64; 20] = {
     powers
 };
 
-/// A line of text in a fixed buffer; what does not fit is cut off.
-pub(crate) struct Line {
-    bytes: [u8; 120],
-    len: usize,
-}
+/// The most decimal digits of a `u64`.
+pub(crate) const DIGITS: usize = 20;
 
-impl Line {
-    pub(crate) const fn new() -> Self {
-        Self {
-            bytes: [0; 120],
-            len: 0,
+/// `n` in decimal, written into `digits`; the digits used. By subtracting powers of ten: no
+/// 64-bit division routine needed.
+#[inline(never)]
+pub(crate) fn decimal(mut n: u64, digits: &mut [u8; DIGITS]) -> &[u8] {
+    let mut len = 0;
+    for &power in &POWERS_OF_TEN {
+        let mut digit = b'0';
+        while n >= power {
+            n -= power;
+            digit += 1;
+        }
+        if digit != b'0' || len > 0 || power == 1 {
+            if let Some(slot) = digits.get_mut(len) {
+                *slot = digit;
+            }
+            len += 1;
         }
     }
-
-    pub(crate) fn text(&mut self, text: &[u8]) {
-        for &b in text {
-            if let Some(slot) = self.bytes.get_mut(self.len) {
-                *slot = b;
-                self.len += 1;
-            }
-        }
-    }
-
-    /// `n` in decimal, by subtracting powers of ten (no 64-bit division routine needed).
-    #[inline(never)]
-    pub(crate) fn number(&mut self, mut n: u64) {
-        let mut started = false;
-        for &power in &POWERS_OF_TEN {
-            let mut digit = b'0';
-            while n >= power {
-                n -= power;
-                digit += 1;
-            }
-            if digit != b'0' || started || power == 1 {
-                started = true;
-                self.text(&[digit]);
-            }
-        }
-    }
-
-    pub(crate) fn as_bytes(&self) -> &[u8] {
-        self.bytes.get(..self.len).unwrap_or(&[])
-    }
+    digits.get(..len).unwrap_or(&[])
 }
 
 /// `key: value` lines on stderr.
+///
+/// Each line opens the stderr it writes to: a handle kept in the `Report` and written through
+/// a `&mut` would leave semihosting's check that its descriptor is not -1 unproved, and a
+/// reachable panic in the image.
 pub(crate) struct Report;
 
 impl Report {
@@ -108,29 +98,14 @@ impl Report {
         Self
     }
 
-    fn start(key: &str) -> Line {
-        let mut line = Line::new();
-        line.text(key.as_bytes());
-        line.text(b": ");
-        line
-    }
-
-    fn finish(mut line: Line) {
-        line.text(b"\n");
-        raw_error(line.as_bytes());
-    }
-
     #[inline(never)]
     pub(crate) fn text(&mut self, key: &str, value: &[u8]) {
-        let mut line = Self::start(key);
-        line.text(value);
-        Self::finish(line);
+        error_parts(&[key.as_bytes(), b": ", value, b"\n"]);
     }
 
     #[inline(never)]
     pub(crate) fn number(&mut self, key: &str, value: u64) {
-        let mut line = Self::start(key);
-        line.number(value);
-        Self::finish(line);
+        let mut digits = [0; DIGITS];
+        self.text(key, decimal(value, &mut digits));
     }
 }

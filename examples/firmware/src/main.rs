@@ -48,8 +48,21 @@ fn run() -> ! {
         Some(out) => out,
         None => fail(b"no semihosting stdout"),
     };
-    if out.write(header().as_bytes()).is_err() {
-        fail(b"writing the PPM header failed");
+    // The PPM header, a part at a time (written here, where the stdout was opened: through a
+    // `&mut` to it, semihosting's check that its descriptor is not -1 could not be proved,
+    // and the panic-never build fails to link).
+    let (mut width, mut height) = ([0; console::DIGITS], [0; console::DIGITS]);
+    let header: [&[u8]; 5] = [
+        b"P6\n",
+        console::decimal(u64::from(WIDTH), &mut width),
+        b" ",
+        console::decimal(u64::from(HEIGHT), &mut height),
+        b"\n255\n",
+    ];
+    for part in header {
+        if out.write(part).is_err() {
+            fail(b"writing the PPM header failed");
+        }
     }
 
     let started = clock.instructions();
@@ -81,20 +94,6 @@ fn run() -> ! {
     report.number("stack_bytes", stack_bytes as u64);
     report.number("stack_region_bytes", painted.region_bytes() as u64);
     board::exit(0)
-}
-
-/// The PPM header, made in its own frame. (Written in `run`, which holds the stdout it
-/// opened: written through a `&mut` to it, semihosting's check that its descriptor is not
-/// -1 could not be proved, and the panic-never build fails to link.)
-#[inline(never)]
-fn header() -> console::Line {
-    let mut header = console::Line::new();
-    header.text(b"P6\n");
-    header.number(u64::from(WIDTH));
-    header.text(b" ");
-    header.number(u64::from(HEIGHT));
-    header.text(b"\n255\n");
-    header
 }
 
 /// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer).
@@ -131,16 +130,17 @@ fn fail(message: &[u8]) -> ! {
 #[cfg(not(feature = "panic-never"))]
 #[panic_handler]
 fn panic(info: &core::panic::PanicInfo<'_>) -> ! {
-    let mut line = console::Line::new();
-    line.text(b"cardray-firmware: panicked");
-    if let Some(location) = info.location() {
-        line.text(b" at ");
-        line.text(location.file().as_bytes());
-        line.text(b":");
-        line.number(u64::from(location.line()));
+    let mut digits = [0; console::DIGITS];
+    match info.location() {
+        Some(location) => console::error_parts(&[
+            b"cardray-firmware: panicked at ",
+            location.file().as_bytes(),
+            b":",
+            console::decimal(u64::from(location.line()), &mut digits),
+            b"\n",
+        ]),
+        None => console::raw_error(b"cardray-firmware: panicked\n"),
     }
-    line.text(b"\n");
-    console::raw_error(line.as_bytes());
     board::exit(EXIT_PANIC)
 }
 

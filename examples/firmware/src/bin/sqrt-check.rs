@@ -38,15 +38,17 @@ impl Check {
         }
         self.mismatches += 1;
         if self.mismatches <= SHOWN {
-            let mut line = console::Line::new();
-            line.text(b"mismatch: input bits ");
-            line.number(u64::from(x.to_bits()));
-            line.text(b" ours ");
-            line.number(u64::from(ours.to_bits()));
-            line.text(b" libm ");
-            line.number(u64::from(reference.to_bits()));
-            line.text(b"\n");
-            console::raw_error(line.as_bytes());
+            let mut digits = [[0; console::DIGITS]; 3];
+            let [input, ours_digits, libm_digits] = &mut digits;
+            console::error_parts(&[
+                b"mismatch: input bits ",
+                console::decimal(u64::from(x.to_bits()), input),
+                b" ours ",
+                console::decimal(u64::from(ours.to_bits()), ours_digits),
+                b" libm ",
+                console::decimal(u64::from(reference.to_bits()), libm_digits),
+                b"\n",
+            ]);
         }
     }
 }
