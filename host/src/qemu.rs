@@ -15,6 +15,41 @@ pub const CORTEX_M0: &str = "thumbv6m-none-eabi";
 /// The Cortex-M4F target (single-precision FPU).
 pub const CORTEX_M4F: &str = "thumbv7em-none-eabihf";
 
+/// The Cortex-M7's QEMU board: `BOARD=mps2-an500` with the Cortex-M4F's target.
+pub const CORTEX_M7_MACHINE: &str = "mps2-an500";
+
+/// A firmware target and the QEMU board it runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Board {
+    /// The Rust target.
+    pub target: &'static str,
+    /// qemu.sh's `BOARD` (`None`: the target's default board).
+    pub machine: Option<&'static str>,
+    /// The board's name in messages: the target, or the target and its board.
+    pub name: &'static str,
+}
+
+impl Board {
+    /// The Cortex-M0 (micro:bit).
+    pub const CORTEX_M0: Self = Self {
+        target: CORTEX_M0,
+        machine: None,
+        name: CORTEX_M0,
+    };
+    /// The Cortex-M4F (MPS2-AN386).
+    pub const CORTEX_M4F: Self = Self {
+        target: CORTEX_M4F,
+        machine: None,
+        name: CORTEX_M4F,
+    };
+    /// The Cortex-M7 (MPS2-AN500, double precision in hardware).
+    pub const CORTEX_M7: Self = Self {
+        target: CORTEX_M4F,
+        machine: Some(CORTEX_M7_MACHINE),
+        name: "thumbv7em-none-eabihf (mps2-an500)",
+    };
+}
+
 /// The firmware's script, from the repository root.
 const QEMU_SCRIPT: &str = "examples/firmware/qemu.sh";
 
@@ -73,10 +108,10 @@ impl Firmware {
         self.text.contains("phong")
     }
 
-    /// Runs the firmware for `target`; the instructions per pixel it reports, or why not.
+    /// Runs the firmware on `board`; the instructions per pixel it reports, or why not.
     pub fn instructions_per_pixel(
         &self,
-        target: &str,
+        board: Board,
         run: &FirmwareRun<'_>,
     ) -> Result<f64, String> {
         let FirmwareRun {
@@ -94,7 +129,7 @@ impl Firmware {
         let mut command = Command::new("bash");
         command
             .arg(&self.script)
-            .arg(target)
+            .arg(board.target)
             .arg(scene)
             .arg(width.to_string())
             .current_dir(&self.root)
@@ -102,6 +137,9 @@ impl Firmware {
             .env("HEIGHT", height.to_string())
             .env("DEPTH", depth.to_string())
             .env("QUIET", "1");
+        if let Some(machine) = board.machine {
+            command.env("BOARD", machine);
+        }
         match variant {
             Some(v) => {
                 command.env("VARIANT", v.name());

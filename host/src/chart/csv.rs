@@ -7,7 +7,7 @@ use cardray::minray;
 use super::{Row, sampling_name};
 
 /// The CSV's columns, in order.
-pub const CSV_COLUMNS: [&str; 22] = [
+pub const CSV_COLUMNS: [&str; 24] = [
     "scene",
     "label",
     "reference",
@@ -26,9 +26,11 @@ pub const CSV_COLUMNS: [&str; 22] = [
     "host_ns_per_pixel",
     "m0_instructions_per_pixel",
     "m4f_instructions_per_pixel",
+    "m7_instructions_per_pixel",
     "pareto_host",
     "pareto_m0",
     "pareto_m4f",
+    "pareto_m7",
     "note",
 ];
 
@@ -81,9 +83,11 @@ pub fn csv(scene: &str, variant: Option<minray::Variant>, repeats: u32, rows: &[
             opt(r.cost[0], 1),
             opt(r.cost[1], 1),
             opt(r.cost[2], 1),
+            opt(r.cost[3], 1),
             r.pareto[0].to_string(),
             r.pareto[1].to_string(),
             r.pareto[2].to_string(),
+            r.pareto[3].to_string(),
             quote(&note),
         ];
         out.push_str(&fields.join(","));
@@ -125,8 +129,8 @@ mod tests {
             height: 1,
             rays_per_pixel: 1.0,
             error: Some(e),
-            cost: [Some(10.0), None, None],
-            pareto: [true, false, false],
+            cost: [Some(10.0), None, None, None],
+            pareto: [true, false, false, false],
             note: String::new(),
         };
         let text = csv("s.h", Some(minray::Variant::Listing), 3, &[row]);
@@ -152,8 +156,8 @@ mod tests {
                 height: 8,
                 rays_per_pixel: 0.0,
                 error: None,
-                cost: [None; 3],
-                pareto: [false; 3],
+                cost: [None; 4],
+                pareto: [false; 4],
                 note: "skipped: sphere 4: distances up to 181 fit Q16.16, \"too far\"".to_owned(),
             }],
         );

@@ -4,7 +4,8 @@
 //! one ray, 2 x 2 and 4 x 4 jittered) or depth (minray scenes: 2, the scene's, 5), compares
 //! each picture with a reference (`f64`, exact maths; lecture scenes 8 x 8 jittered) and
 //! measures its cost: host nanoseconds per pixel ([`measure`]) and with `--qemu` the
-//! firmware's instructions per pixel on a Cortex-M0 and M4F ([`crate::qemu`]). It writes
+//! firmware's instructions per pixel on a Cortex-M0, M4F and M7 ([`crate::qemu`]; the M7,
+//! whose FPU does `f64` and `f32`, in those two formats). It writes
 //! a PNG ([`plot`]: error against cost, the [`pareto`] front marked) and a [`mod@csv`] table.
 
 use std::fmt::Write as _;
@@ -49,9 +50,9 @@ pub struct ChartArgs {
     #[arg(long, value_name = "K", default_value_t = 3,
           value_parser = clap::value_parser!(u32).range(1..=1000))]
     pub repeats: u32,
-    /// Also count instructions per pixel on the emulated Cortex-M0 and M4F
-    /// (`examples/firmware/qemu.sh`, every format and maths it builds; minray and lecture
-    /// scenes).
+    /// Also count instructions per pixel on the emulated Cortex-M0, M4F and M7
+    /// (`examples/firmware/qemu.sh`, every format and maths it builds, on the M7 `f64` and
+    /// `f32`; minray and lecture scenes).
     #[arg(long)]
     pub qemu: bool,
     /// minray's constant set. Default: the scene's choice, else listing.
@@ -170,7 +171,7 @@ pub fn sampling_name(s: whitted::Sampling) -> String {
     }
 }
 
-/// The three cost measures, one panel each.
+/// The four cost measures, one panel each.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Cost {
     /// Host nanoseconds per pixel.
@@ -179,11 +180,13 @@ pub enum Cost {
     M0,
     /// Emulated Cortex-M4F instructions per pixel.
     M4F,
+    /// Emulated Cortex-M7 instructions per pixel (`f64` and `f32`: its FPU's formats).
+    M7,
 }
 
 impl Cost {
-    /// All three, in panel order.
-    pub const ALL: [Self; 3] = [Self::HostNs, Self::M0, Self::M4F];
+    /// All four, in panel order.
+    pub const ALL: [Self; 4] = [Self::HostNs, Self::M0, Self::M4F, Self::M7];
 
     /// The axis title.
     pub const fn axis(self) -> &'static str {
@@ -191,15 +194,36 @@ impl Cost {
             Self::HostNs => "host ns per pixel (1 thread, median)",
             Self::M0 => "Cortex-M0 instructions per pixel (QEMU)",
             Self::M4F => "Cortex-M4F instructions per pixel (QEMU)",
+            Self::M7 => "Cortex-M7 instructions per pixel (QEMU; f64 and f32)",
         }
     }
 
-    /// The firmware target, for the QEMU measures.
-    pub const fn target(self) -> Option<&'static str> {
+    /// The board's name in the chart's notes.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::HostNs => "host",
+            Self::M0 => "Cortex-M0",
+            Self::M4F => "Cortex-M4F",
+            Self::M7 => "Cortex-M7",
+        }
+    }
+
+    /// The firmware board, for the QEMU measures.
+    pub const fn board(self) -> Option<qemu::Board> {
         match self {
             Self::HostNs => None,
-            Self::M0 => Some(qemu::CORTEX_M0),
-            Self::M4F => Some(qemu::CORTEX_M4F),
+            Self::M0 => Some(qemu::Board::CORTEX_M0),
+            Self::M4F => Some(qemu::Board::CORTEX_M4F),
+            Self::M7 => Some(qemu::Board::CORTEX_M7),
+        }
+    }
+
+    /// Whether this measure is taken for `format`: the M7 only in the formats of its
+    /// double-precision FPU (the fixed-point figures would repeat the M4F's integer code).
+    pub const fn measures(self, format: Format) -> bool {
+        match self {
+            Self::M7 => matches!(format, Format::F64 | Format::F32),
+            Self::HostNs | Self::M0 | Self::M4F => true,
         }
     }
 }
@@ -218,9 +242,9 @@ pub struct Row {
     /// Error against the reference (`None` when not rendered).
     pub error: Option<ImageError>,
     /// The costs, in [`Cost::ALL`] order (`None` where not measured).
-    pub cost: [Option<f64>; 3],
+    pub cost: [Option<f64>; Cost::ALL.len()],
     /// Whether the row is on the Pareto front of each cost measure.
-    pub pareto: [bool; 3],
+    pub pareto: [bool; Cost::ALL.len()],
     /// Why something is missing, or what to know about the figures.
     pub note: String,
 }
@@ -323,11 +347,11 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
     let firmware = if args.qemu {
         match (&any, Firmware::find()) {
             (_, Err(why)) => {
-                say(&format!("--qemu: {why}; M0 and M4F left empty"));
+                say(&format!("--qemu: {why}; M0, M4F and M7 left empty"));
                 Err(why)
             }
             (AnyScene::World(_), Ok(f)) if !f.renders_lecture_scenes() => {
-                say("--qemu: the firmware renders minray scenes only; M0 and M4F left empty");
+                say("--qemu: the firmware renders minray scenes only; M0, M4F and M7 left empty");
                 Err("the firmware renders minray scenes only".to_owned())
             }
             (_, Ok(f)) => Ok(f),
@@ -347,8 +371,8 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
             height: size.1,
             rays_per_pixel: 0.0,
             error: None,
-            cost: [None; 3],
-            pareto: [false; 3],
+            cost: [None; Cost::ALL.len()],
+            pareto: [false; Cost::ALL.len()],
             note: String::new(),
         };
         match render_config(scene, config, size, args.repeats) {
@@ -373,8 +397,14 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
             }
         }
         if let (Some(_), Ok(fw)) = (row.error, &firmware) {
-            for (slot, cost) in [(1, Cost::M0), (2, Cost::M4F)] {
-                let target = cost.target().expect("a firmware target");
+            for (slot, cost) in Cost::ALL.into_iter().enumerate() {
+                let Some(board) = cost.board() else {
+                    continue;
+                };
+                if !cost.measures(config.format) {
+                    continue;
+                }
+                let target = board.name;
                 let run = FirmwareRun {
                     scene: &args.scene,
                     size,
@@ -384,7 +414,7 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
                     sampling: config.sampling,
                     variant,
                 };
-                match fw.instructions_per_pixel(target, &run) {
+                match fw.instructions_per_pixel(board, &run) {
                     Ok(ipp) => {
                         say(&format!("{label}: {target}: {ipp:.1} instructions/pixel"));
                         row.cost[slot] = Some(ipp);

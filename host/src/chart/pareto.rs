@@ -79,8 +79,8 @@ mod tests {
                 max_abs: 1,
                 share_off_by_more_than_2: 0.0,
             }),
-            cost: [Some(host), m0, None],
-            pareto: [false; 3],
+            cost: [Some(host), m0, None, None],
+            pareto: [false; 4],
             note: String::new(),
         };
         // Cheap on the host but dear on the M0, and the other way round.

@@ -89,17 +89,13 @@ pub fn draw_chart(
         let missing: Vec<&str> = Cost::ALL
             .iter()
             .filter(|cost| !measured.iter().any(|(_, m)| m == *cost))
-            .map(|cost| match cost {
-                Cost::M0 => "Cortex-M0",
-                Cost::M4F => "Cortex-M4F",
-                Cost::HostNs => "host",
-            })
+            .map(|cost| cost.name())
             .collect();
         if !missing.is_empty() {
             top.draw(&Text::new(
                 format!(
                     "{} instructions per pixel not measured: {}",
-                    missing.join(" and "),
+                    missing.join(", "),
                     qemu_note.unwrap_or("the firmware is not built for these formats")
                 ),
                 (20, 80),
@@ -400,15 +396,15 @@ mod tests {
                     max_abs: 3,
                     share_off_by_more_than_2: 0.1,
                 }),
-                cost: [Some(ns), Some(ns * 10.0), None],
-                pareto: [true, true, false],
+                cost: [Some(ns), Some(ns * 10.0), None, None],
+                pareto: [true, true, false, false],
                 note: String::new(),
             })
             .collect();
         let png = draw_chart("test", true, &rows, Some("not measured")).unwrap();
         crate::output::write_atomically(&path, &png).unwrap();
         let image = image::open(&path).unwrap().to_rgb8();
-        // Host and M0 have figures, the M4F none: two panels, the M4F named in the title.
+        // Host and M0 have figures, the M4F and M7 none: two panels, those two named in the title.
         assert_eq!(image.dimensions(), (PANEL.0 * 2, PANEL.1 + TITLE));
         // Text was drawn: the title band is not blank.
         let dark = (0..600)
