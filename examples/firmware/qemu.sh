@@ -21,7 +21,9 @@
 # (minray scenes: card or listing; default: the scene's, else listing), SAMPLING, SAMPLES
 # and SEED (lecture scenes: centre, regular, jittered or adaptive; rays per axis; random
 # seed; default: the scene's), FEATURES (more cargo features of the firmware: panic-never,
-# libm-sqrt), ALL_SHAPES=1 (compile in every primitive, not only the scene's), PROFILE (release, the default, for speed, or small, opt-level s),
+# libm-sqrt), COMPACT (1: the firmware's compact feature, less flash for a few more
+# instructions, the default on thumbv6m-none-eabi and riscv32imac-unknown-none-elf; 0: off),
+# ALL_SHAPES=1 (compile in every primitive, not only the scene's), PROFILE (release, the default, for speed, or small, opt-level s),
 # ACCEL (lecture scenes with a mesh: the structure baked over its triangles, bvh or none;
 # default: the scene's [render] accel, auto, which is the BVH for a mesh of 8 triangles or
 # more), TIMEOUT (seconds for the QEMU run, default 600), QUIET=1 (no build output), HOST_PROFILE
@@ -53,6 +55,15 @@ case $target in
 esac
 case $real in f32 | f64 | q16.16 | q32.32) ;;
   *) echo "qemu.sh: REAL must be f32, f64, q16.16 or q32.32" >&2; exit 2 ;;
+esac
+case $target in
+  thumbv6m-none-eabi | riscv32imac-unknown-none-elf) compact=${COMPACT:-1} ;;
+  *) compact=${COMPACT:-0} ;;
+esac
+case $compact in
+  1) features=${features:+$features,}compact ;;
+  0) ;;
+  *) echo "qemu.sh: COMPACT must be 0 or 1" >&2; exit 2 ;;
 esac
 case $math in
   exact) ;;

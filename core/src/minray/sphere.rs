@@ -152,8 +152,46 @@ impl<R: Real> Sphere<R> {
         rules: &RootRules<R>,
         strategy: HitStrategy,
     ) -> R {
-        self.minray_roots(origin, dir, rules, strategy)
-            .chosen(rules)
+        // The same arithmetic as `minray_roots(...).chosen(rules)` (a test checks it), written
+        // out: through the `Roots` struct, LLVM's code for the render loop was larger and
+        // slower (Cortex-M4F 2,628.6 to 2,645.9 instructions a pixel, the M7's f64 2,291 to
+        // 2,641; docs/footprint.md).
+        let to_centre = self.centre - origin;
+        let b = dir.dot(to_centre);
+        let r2 = self.radius * self.radius;
+        let (near, far) = match strategy {
+            HitStrategy::Original => {
+                let disc = b * b - to_centre.dot(to_centre) + r2;
+                let u = if disc > R::ZERO {
+                    disc.sqrt()
+                } else {
+                    rules.no_root
+                };
+                (b - u, b + u)
+            }
+            HitStrategy::Robust => {
+                let off_line = to_centre - dir * b;
+                let disc = r2 - off_line.dot(off_line);
+                if disc > R::ZERO {
+                    let root = disc.sqrt();
+                    let c = to_centre.dot(to_centre) - r2;
+                    if b >= R::ZERO {
+                        let q = b + root;
+                        (c / q, q)
+                    } else {
+                        let q = b - root;
+                        (q, c / q)
+                    }
+                } else {
+                    (b - rules.no_root, b + rules.no_root)
+                }
+            }
+        };
+        if near > rules.near_root_above {
+            near
+        } else {
+            far
+        }
     }
 
     /// Both roots [`Self::minray_root`] chooses between, and whether they are real: what

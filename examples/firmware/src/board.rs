@@ -34,7 +34,12 @@ pub(crate) fn sqrt_name(real: &str) -> &'static str {
         "vsqrt.f32"
     } else if cfg!(all(feature = "vsqrt-f64", not(feature = "libm-sqrt"))) && real == "f64" {
         "vsqrt.f64"
-    } else if cfg!(all(not(target_abi = "eabihf"), not(feature = "libm-sqrt"))) && real == "f32" {
+    } else if cfg!(all(
+        feature = "compact",
+        not(target_abi = "eabihf"),
+        not(feature = "libm-sqrt")
+    )) && real == "f32"
+    {
         // The core's `compact` (Cargo.toml): digit by digit, the same bits as libm.
         "digits"
     } else {
