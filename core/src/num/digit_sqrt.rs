@@ -68,12 +68,22 @@ mod tests {
     fn same(x: f32) {
         let (ours, libm) = (sqrtf(x), libm::sqrtf(x));
         let same = ours.to_bits() == libm.to_bits() || ours.is_nan() && libm.is_nan();
-        assert!(same, "sqrt({x:e}) bits {:#x}: {ours:e} against libm's {libm:e}", x.to_bits());
+        assert!(
+            same,
+            "sqrt({x:e}) bits {:#x}: {ours:e} against libm's {libm:e}",
+            x.to_bits()
+        );
     }
 
     #[test]
     fn nan_is_the_portable_libms() {
-        for x in [f32::NAN, -f32::NAN, f32::from_bits(0x7f80_0001), -1.0, f32::NEG_INFINITY] {
+        for x in [
+            f32::NAN,
+            -f32::NAN,
+            f32::from_bits(0x7f80_0001),
+            -1.0,
+            f32::NEG_INFINITY,
+        ] {
             assert_eq!(sqrtf(x).to_bits(), f32::NAN.to_bits());
         }
     }

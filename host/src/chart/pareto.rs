@@ -93,9 +93,9 @@ mod tests {
         assert_eq!(
             rows.iter().map(|r| r.pareto).collect::<Vec<_>>(),
             [
-                [true, false, false],
-                [true, true, false],
-                [false, false, false],
+                [true, false, false, false],
+                [true, true, false, false],
+                [false, false, false, false],
             ]
         );
     }
