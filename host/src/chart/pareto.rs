@@ -79,8 +79,8 @@ mod tests {
                 max_abs: 1,
                 share_off_by_more_than_2: 0.0,
             }),
-            cost: [Some(host), m0, None],
-            pareto: [false; 3],
+            cost: [Some(host), m0, None, None],
+            pareto: [false; 4],
             note: String::new(),
         };
         // Cheap on the host but dear on the M0, and the other way round.
@@ -93,9 +93,9 @@ mod tests {
         assert_eq!(
             rows.iter().map(|r| r.pareto).collect::<Vec<_>>(),
             [
-                [true, false, false],
-                [true, true, false],
-                [false, false, false],
+                [true, false, false, false],
+                [true, true, false, false],
+                [false, false, false, false],
             ]
         );
     }
