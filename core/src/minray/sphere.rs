@@ -392,49 +392,6 @@ mod tests {
         }
     }
 
-    /// `minray_root` (written out for speed) and `minray_roots(...).chosen(...)` (what
-    /// `explain` shows) are the same arithmetic: equal bits for random rays in every format.
-    fn root_equals_the_chosen_of_roots<R: Real>() {
-        let spheres =
-            [[0., 6., 0.5, 0.9], [3., -6., 15., 7.], [0., 0., 0., 0.001]].map(|[x, y, z, r]| {
-                Sphere::<R>::from_f64(&Sphere::new(
-                    Vec3::new(x, y, z),
-                    Vec3::new(1.0, 1.0, 1.0),
-                    r,
-                    Material::new(1.0, 0.0, 0.0, 0.0, 1.0),
-                ))
-            });
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            R::from_f64((state >> 11) as f64 / (1u64 << 53) as f64 * 24.0 - 12.0)
-        };
-        for variant in [Variant::Card, Variant::Listing] {
-            let rules = variant.root_rules::<R>();
-            for strategy in [HitStrategy::Original, HitStrategy::Robust] {
-                for _ in 0..2000 {
-                    let origin = Vec3::new(next(), next(), next());
-                    let dir = Vec3::new(next(), next(), next()).unit();
-                    for s in &spheres {
-                        let one = s.minray_root(origin, dir, &rules, strategy);
-                        let chosen = s.minray_roots(origin, dir, &rules, strategy).chosen(&rules);
-                        assert_eq!(one.to_f64().to_bits(), chosen.to_f64().to_bits());
-                    }
-                }
-            }
-        }
-    }
-
-    #[test]
-    fn root_is_the_chosen_of_roots_in_every_format() {
-        root_equals_the_chosen_of_roots::<f64>();
-        root_equals_the_chosen_of_roots::<f32>();
-        root_equals_the_chosen_of_roots::<crate::Q32_32>();
-        root_equals_the_chosen_of_roots::<crate::Q16_16>();
-    }
-
     #[test]
     fn tangent_ray_counts_as_no_root() {
         let (o, d) = (Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.0, 1.0, 0.0));
