@@ -9,7 +9,9 @@
 use std::fmt;
 
 use cardray::{Fast, Q16_16, Q32_32, Real, num};
+#[cfg(feature = "cli")]
 use clap::ValueEnum;
+#[cfg(feature = "cli")]
 use clap::builder::PossibleValue;
 
 /// A number format (`--real`).
@@ -139,6 +141,7 @@ impl fmt::Display for Format {
     }
 }
 
+#[cfg(feature = "cli")]
 impl ValueEnum for Format {
     fn value_variants<'a>() -> &'a [Self] {
         &Self::LISTED
@@ -193,6 +196,7 @@ impl Maths {
     }
 }
 
+#[cfg(feature = "cli")]
 impl ValueEnum for Maths {
     fn value_variants<'a>() -> &'a [Self] {
         &Self::ALL

@@ -18,22 +18,44 @@
 //! - [`analyze`] reports what a scene needs and what firmware can drop (`cardray analyze`).
 //! - [`chart`] measures speed against accuracy per number format and maths (`cardray chart`),
 //!   on the host and with [`qemu`] on emulated boards.
+//! - [`playground`] serves the page that renders minray scenes in a browser (`cardray
+//!   playground`, `examples/web/`).
+//!
+//! Feature `cli` (the default) is everything the command needs. Without it the library is
+//! the scene readers ([`scene_file`], with their `file:line` errors), [`formats`], [`accel`],
+//! [`obj`] and [`shape_kinds`]: what the playground's WebAssembly module
+//! (`examples/web/wasm/`) compiles for `wasm32-unknown-unknown`.
 
 pub mod accel;
+#[cfg(feature = "cli")]
 pub mod analyze;
+#[cfg(feature = "cli")]
 pub mod bake;
+#[cfg(feature = "cli")]
 pub mod band;
+#[cfg(feature = "cli")]
 pub mod bench_rays;
+#[cfg(feature = "cli")]
 pub mod chart;
 pub mod formats;
+#[cfg(feature = "cli")]
 pub mod guard;
+#[cfg(feature = "cli")]
 pub mod merge;
 pub mod obj;
+#[cfg(feature = "cli")]
 pub mod output;
+#[cfg(feature = "cli")]
 pub mod parallel;
+#[cfg(feature = "cli")]
 pub mod plan;
+#[cfg(feature = "cli")]
+pub mod playground;
+#[cfg(feature = "cli")]
 pub mod progress;
+#[cfg(feature = "cli")]
 pub mod qemu;
+#[cfg(feature = "cli")]
 pub mod render;
 pub mod scene_file;
 pub mod shape_kinds;

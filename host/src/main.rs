@@ -52,6 +52,9 @@ enum Command {
         .help("The picture the render would write: its format decides the output's size \
                and the time to write it (nothing is written)")))]
     Plan(PlanArgs),
+    /// Serve the playground on 127.0.0.1: minray's `ray.h` in an editor, rendered in the
+    /// browser as you type (builds its WebAssembly module first).
+    Playground(cardray_host::playground::PlaygroundArgs),
 }
 
 #[derive(Debug, Args)]
@@ -250,6 +253,7 @@ fn main() -> ExitCode {
         Command::Bake(args) => report(bake_command(&args)),
         Command::Merge(args) => report(merge_command(&args)),
         Command::Plan(args) => report(plan_command(&args)),
+        Command::Playground(args) => report(cardray_host::playground::run(&args)),
     }
 }
 
