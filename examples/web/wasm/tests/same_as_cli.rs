@@ -213,7 +213,10 @@ fn a_scene_a_format_cannot_hold_gets_the_commands_message() {
     let cli = cli_render(&path, Format::Q16_16, None).unwrap_err();
     assert_eq!(page, cli);
     assert!(
-        page.contains("minray.h:14: sphere 3: distances up to"),
+        page.ends_with(
+            "minray.h:12: sphere 1: distances up to 181 fit Q16.16 (their squares must \
+             fit); this scene spans 295"
+        ),
         "{page}"
     );
     assert!(scene.render_rows(Choice::F64, 0..1, &mut rgba).is_ok());
