@@ -13,6 +13,7 @@ import time
 
 from selenium import webdriver
 from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
 from selenium.webdriver.support.ui import Select
 
@@ -242,6 +243,28 @@ def run(driver, cli, args):
     page.type_text(text)
     check(page.wait(before, "the scene restored") == "rendered", "the restored scene renders again")
     check(page.pixels() == first, "the restored scene's picture is the first one")
+
+    # A click on a pixel of the glass sphere: its ray tree, as `cardray explain` prints it.
+    canvas = driver.find_element(By.ID, "canvas")
+    for format_index, real in ((1, "f32"), (0, "f64")):
+        before = page.renders()
+        page.select("format", str(format_index))
+        page.wait(before, real)
+        trees = int(page.js("return Number(document.body.dataset.trees || 0)"))
+        # Selenium's offsets are from the element's centre; the canvas shows one pixel a
+        # CSS pixel, and the page says which pixel it took.
+        ActionChains(driver).move_to_element_with_offset(canvas, 10, -60).click().perform()
+        deadline = time.monotonic() + TIMEOUT_S
+        while int(page.js("return Number(document.body.dataset.trees || 0)")) <= trees:
+            if time.monotonic() > deadline:
+                raise Failure("no ray tree after a click")
+            time.sleep(0.1)
+        x, y = page.js("const p = document.getElementById('pixel').dataset; return [Number(p.x), Number(p.y)]")
+        shown = page.js("return document.getElementById('tree').textContent")
+        expected = cli.explain(name, text, x, y, real)
+        check(shown.rstrip("\n") == expected.rstrip("\n"), f"pixel ({x}, {y})'s tree in {real} is cardray explain's")
+        last = expected.rstrip("\n").splitlines()[-1]
+        check(last.startswith(f"pixel ({x}, {y}) = "), f"and ends with the pixel: {last!r}")
 
     screenshot = pathlib.Path(args.screenshot)
     screenshot.parent.mkdir(parents=True, exist_ok=True)
