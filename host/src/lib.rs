@@ -42,6 +42,7 @@ pub mod formats;
 pub mod guard;
 #[cfg(feature = "cli")]
 pub mod merge;
+pub mod minray_settings;
 pub mod obj;
 #[cfg(feature = "cli")]
 pub mod output;

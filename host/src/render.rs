@@ -14,6 +14,7 @@ use crate::accel::Choice;
 use crate::band::BandSpec;
 use crate::formats::{Format, HostReal, InFormat, Maths, with_format};
 use crate::guard::{self, Cost, Rate};
+pub use crate::minray_settings::MinraySettings;
 use crate::output::{AtomicPicture, PictureFormat};
 use crate::parallel::{self, Threads};
 use crate::scene_file::{AnyScene, BuildReport, SceneFile, WorldFile};
@@ -72,36 +73,6 @@ pub enum Output {
 
 /// A band file holds its rows as raw RGB, as a binary PPM does.
 const BAND_PIXELS: PictureFormat = PictureFormat::Ppm { ascii: false };
-
-/// [`minray::Settings`] with the hit strategy left to the number format when `None`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct MinraySettings {
-    /// Picture width in pixels.
-    pub width: u32,
-    /// Picture height in pixels.
-    pub height: u32,
-    /// Recursion depth.
-    pub depth: u32,
-    /// minray's constant set.
-    pub variant: minray::Variant,
-    /// Hit-test arithmetic; `None`: [`minray::HitStrategy::default_for`] the format.
-    pub hit_strategy: Option<minray::HitStrategy>,
-}
-
-impl MinraySettings {
-    /// The core's settings for number type `R`.
-    pub fn for_real<R: cardray::Real>(&self) -> minray::Settings {
-        minray::Settings {
-            width: self.width,
-            height: self.height,
-            depth: self.depth,
-            variant: self.variant,
-            hit_strategy: self
-                .hit_strategy
-                .unwrap_or(minray::HitStrategy::default_for::<R>()),
-        }
-    }
-}
 
 impl Job<'_> {
     /// Builds the renderer in `format` and `maths` and calls `then` with it and what it

@@ -29,6 +29,7 @@ use std::path::Path;
 use cardray::output::Difference;
 use cardray::{Rgb8, Vec3, minray};
 use cardray_host::formats::{Format, HostReal, InFormat, Maths, with_format};
+use cardray_host::minray_settings::MinraySettings;
 use cardray_host::scene_file::{self, SceneFile};
 
 /// The message the command prints for `error` (`cardray: ` and the error, as its `main`
@@ -204,14 +205,15 @@ impl InFormat for Rows<'_> {
         let spheres: Vec<minray::Sphere<R>> =
             file.spheres.iter().map(minray::Sphere::from_f64).collect();
         let scene = minray::Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
-        // `cardray render`'s settings without overrides (`render::MinraySettings::for_real`).
-        let settings = minray::Settings {
+        // `cardray render`'s settings without overrides.
+        let settings = MinraySettings {
             width: file.width,
             height: file.height,
             depth: file.depth,
             variant: self.variant,
-            hit_strategy: minray::HitStrategy::default_for::<R>(),
-        };
+            hit_strategy: None,
+        }
+        .for_real::<R>();
         // The file's own size and depth were checked when it was read: what is left is the
         // format's refusal of a number, which the file's line names.
         let located = |e: &cardray::SceneError| cli_message(file.locate(e));
