@@ -144,6 +144,19 @@ pub extern "C" fn cardray_difference_max() -> u32 {
     STATE.with_borrow(|s| u32::from(s.difference.max))
 }
 
+/// Pixel `(x, y)`'s ray tree in `format` and `variant`, as `cardray explain` prints it,
+/// into the output buffer (UTF-8 text).
+#[unsafe(no_mangle)]
+pub extern "C" fn cardray_explain(x: u32, y: u32, format: u32, variant: u32) -> u32 {
+    STATE.with_borrow_mut(|s| {
+        let result = choice(format, variant).and_then(|choice| {
+            let scene = s.scene.as_ref().ok_or_else(no_scene)?;
+            scene.explain(choice, (x, y)).map(String::into_bytes)
+        });
+        finish(s, result)
+    })
+}
+
 /// Rows `first .. first + count`, without overflowing.
 fn rows(first: u32, count: u32) -> std::ops::Range<u32> {
     first..first.saturating_add(count)
@@ -219,6 +232,17 @@ mod tests {
             (cardray_difference_pixels(), cardray_difference_max()),
             (0, 0)
         );
+        assert_eq!(cardray_explain(256, 200, 1, 0), DONE);
+        let tree = String::from_utf8(output()).unwrap();
+        assert!(
+            tree.trim_end()
+                .lines()
+                .last()
+                .unwrap()
+                .starts_with("pixel (256, 200) = "),
+            "{tree}"
+        );
+        assert_eq!(cardray_explain(512, 0, 0, 0), REFUSED);
         assert_eq!(cardray_render(0, 1, 4, 0), REFUSED);
         assert_eq!(output(), b"cardray: no number format 4");
         assert_eq!(cardray_render(0, 1, 0, 3), REFUSED);

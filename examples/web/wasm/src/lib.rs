@@ -176,6 +176,22 @@ impl Scene {
         })
     }
 
+    /// Pixel `(x, y)`'s ray tree in `choice`, as `cardray explain NAME X Y --real F
+    /// [--minray-variant V]` prints it (its last line `pixel (X, Y) = R G B`). `Err`: the
+    /// command's message (a pixel outside the picture, a format that cannot hold the scene).
+    pub fn explain(&self, choice: Choice, (x, y): (u32, u32)) -> Result<String, String> {
+        let settings = MinraySettings {
+            width: self.file.width,
+            height: self.file.height,
+            depth: self.file.depth,
+            variant: self.variant(choice.variant),
+            hit_strategy: None,
+        };
+        cardray_host::explain::minray(&self.file, &settings, (choice.format, Maths::Exact), (x, y))
+            .map(|explanation| explanation.text())
+            .map_err(cli_message)
+    }
+
     /// Rows `rows` in `choice`, as pixels.
     fn rows_in(&self, choice: Choice, rows: Range<u32>) -> Result<Vec<Rgb8>, String> {
         with_format(

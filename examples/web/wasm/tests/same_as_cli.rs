@@ -221,3 +221,38 @@ fn a_scene_a_format_cannot_hold_gets_the_commands_message() {
     );
     assert!(scene.render_rows(Choice::F64, 0..1, &mut rgba).is_ok());
 }
+
+#[test]
+fn a_pixels_tree_ends_with_the_rendered_pixel() {
+    let text = small("minray.h", 64);
+    let scene = Scene::parse("minray.h", &text).unwrap();
+    for format in Format::LISTED {
+        let choice = Choice {
+            format,
+            variant: VariantChoice::Named(minray::Variant::Card),
+        };
+        let mut rgba = Vec::new();
+        scene.render_rows(choice, 0..64, &mut rgba).unwrap();
+        for (x, y) in [(0, 0), (32, 25), (20, 40), (63, 63), (40, 30)] {
+            let tree = scene.explain(choice, (x, y)).unwrap();
+            let i = ((y * 64 + x) * 4) as usize;
+            let last = format!(
+                "pixel ({x}, {y}) = {} {} {}",
+                rgba[i],
+                rgba[i + 1],
+                rgba[i + 2]
+            );
+            assert_eq!(
+                tree.trim_end().lines().last(),
+                Some(last.as_str()),
+                "{format}"
+            );
+        }
+    }
+    assert!(
+        scene
+            .explain(Choice::F64, (64, 0))
+            .unwrap_err()
+            .starts_with("cardray: pixel (64, 0) is outside")
+    );
+}
