@@ -63,6 +63,9 @@ enum Command {
         mut_arg("yes", |a| a.hide(true))
     )]
     Explain(ExplainArgs),
+    /// Serve the playground on 127.0.0.1: minray's `ray.h` in an editor, rendered in the
+    /// browser as you type (builds its WebAssembly module first).
+    Playground(cardray_host::playground::PlaygroundArgs),
 }
 
 #[derive(Debug, Args)]
@@ -279,6 +282,7 @@ fn main() -> ExitCode {
         Command::Merge(args) => report(merge_command(&args)),
         Command::Plan(args) => report(plan_command(&args)),
         Command::Explain(args) => report(explain_command(&args)),
+        Command::Playground(args) => report(cardray_host::playground::run(&args)),
     }
 }
 

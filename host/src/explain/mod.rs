@@ -15,13 +15,22 @@ pub mod tree;
 use std::fmt;
 use std::path::Path;
 
-use cardray::{Vec3, minray, whitted};
+use cardray::{Vec3, minray};
 use serde::Serialize;
 
-use crate::accel::Choice;
 use crate::formats::{Format, HostReal, InFormat, Maths, with_format};
-use crate::render::{Job, MinraySettings};
-use crate::scene_file::{SceneFile, WorldFile, light_kind, parse_minray_header, parse_toml};
+use crate::minray_settings::MinraySettings;
+use crate::scene_file::{SceneFile, parse_minray_header, parse_toml};
+// Lecture scenes and `job` are the command's (feature `cli`); minray's pixels are also the
+// playground's module's, built without it.
+#[cfg(feature = "cli")]
+use crate::{
+    accel::Choice,
+    render::Job,
+    scene_file::{WorldFile, light_kind},
+};
+#[cfg(feature = "cli")]
+use cardray::whitted;
 use collect::Collector;
 use tree::{Ray, V3};
 
@@ -148,6 +157,7 @@ pub fn minray_source(
     self::minray(&file, settings, number, (x, y))
 }
 
+#[cfg(feature = "cli")]
 /// Explains pixel `(x, y)` of a loaded scene of either renderer, rendered as `job` says,
 /// the tree being of camera sample `sample` (lecture scenes; minray takes one).
 pub fn job(
@@ -192,6 +202,7 @@ pub fn minray(
     )
 }
 
+#[cfg(feature = "cli")]
 /// Explains pixel `(x, y)`, camera sample `sample`, of a lecture scene.
 pub fn world(
     file: &WorldFile,
@@ -255,16 +266,25 @@ impl InFormat for MinrayJob<'_> {
             number,
             at: (x, y),
         } = self;
-        let job = Job::Minray {
-            file,
-            settings: *settings,
+        // The command's message for a refused scene: `Job::describe`, which without the
+        // command is the file's line (the playground renders with the file's own size and
+        // depth, so only the number format can refuse it).
+        #[cfg(feature = "cli")]
+        let describe = |e: &cardray::SceneError| {
+            Job::Minray {
+                file,
+                settings: *settings,
+            }
+            .describe(e)
         };
+        #[cfg(not(feature = "cli"))]
+        let describe = |e: &cardray::SceneError| file.locate(e).to_string();
         let spheres: Vec<minray::Sphere<R>> =
             file.spheres.iter().map(minray::Sphere::from_f64).collect();
         let scene = minray::Scene::new(&spheres, Vec3::from_f64(file.ambient), file.aov_degrees);
         let core = settings.for_real::<R>();
         let renderer =
-            minray::Renderer::new(&scene, &core).map_err(|e| Error::Scene(job.describe(&e)))?;
+            minray::Renderer::new(&scene, &core).map_err(|e| Error::Scene(describe(&e)))?;
         let collector = Collector::new(core.depth, 0);
         let colour = renderer.observe(x, y, &collector);
         let collected = collector.finish();
@@ -315,6 +335,7 @@ impl InFormat for MinrayJob<'_> {
     }
 }
 
+#[cfg(feature = "cli")]
 struct WorldJob<'a> {
     file: &'a WorldFile,
     settings: &'a whitted::Settings,
@@ -324,6 +345,7 @@ struct WorldJob<'a> {
     sample: u32,
 }
 
+#[cfg(feature = "cli")]
 impl InFormat for WorldJob<'_> {
     type Output = Result<Explanation, Error>;
 
