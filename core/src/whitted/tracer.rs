@@ -556,6 +556,8 @@ impl<'w, R: Real, O: Observer<R>> Tracer<'w, R, O> {
             let packet = super::shadow_packet::hits(object, &rays, open);
             #[cfg(not(feature = "simd"))]
             let packet = None;
+            // Without `simd` the packet is always `None`: the same code, ray by ray.
+            #[cfg_attr(not(feature = "simd"), allow(clippy::unnecessary_literal_unwrap))]
             let hit = packet.unwrap_or_else(|| {
                 // Ray by ray, each first against the object's culling box, if it has one
                 // (all lanes at once where the box has lanes: `shadow_packet::may_hit`).
