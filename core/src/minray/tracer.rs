@@ -323,8 +323,12 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
         let e = R::ONE - eta * eta * (R::ONE - cos * cos);
         let refracted = if e > R::ZERO {
             let bend = Vec3::ZERO.add_scaled(eta * cos - e.sqrt(), normal);
-            let (from, towards) = (leave(normal.negated()), bend.add_scaled(eta, dir));
-            self.follow(RayKind::Refracted, level, from, towards)
+            self.follow(
+                RayKind::Refracted,
+                level,
+                leave(normal.negated()),
+                bend.add_scaled(eta, dir),
+            )
         } else {
             self.observer.total_internal_reflection(e);
             Vec3::ZERO
