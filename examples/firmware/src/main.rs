@@ -44,30 +44,13 @@ fn run() -> ! {
         Ok(renderer) => renderer,
         Err(_) => fail(b"the baked scene or its settings were refused"),
     };
-    let mut out = match console::Stdout::open() {
-        Some(out) => out,
-        None => fail(b"no semihosting stdout"),
-    };
-    // The PPM header, a part at a time (written here, where the stdout was opened: through a
-    // `&mut` to it, semihosting's check that its descriptor is not -1 could not be proved,
-    // and the panic-never build fails to link).
-    let (mut width, mut height) = ([0; console::DIGITS], [0; console::DIGITS]);
-    let header: [&[u8]; 5] = [
-        b"P6\n",
-        console::decimal(u64::from(WIDTH), &mut width),
-        b" ",
-        console::decimal(u64::from(HEIGHT), &mut height),
-        b"\n255\n",
-    ];
-    for part in header {
-        if out.write(part).is_err() {
-            fail(b"writing the PPM header failed");
-        }
+    if write_header().is_err() {
+        fail(b"writing the PPM header to the semihosting stdout failed");
     }
 
     let started = clock.instructions();
     let mut row = [Rgb8::new(0, 0, 0); WIDTH as usize];
-    let mut sink = PpmRows { out };
+    let mut sink = PpmRows;
     let stats = match render_rows(&renderer, &mut row, &mut sink) {
         Ok(stats) => stats,
         Err(_) => fail(b"rendering or writing a row failed"),
@@ -96,26 +79,53 @@ fn run() -> ! {
     board::exit(0)
 }
 
-/// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer).
-struct PpmRows {
-    out: console::Stdout,
+/// The PPM header, a part at a time. Out of line, like [`PpmRows::write_scanline`]: what it
+/// needs (the stdout, the digits) is on the stack only while it runs, not under the
+/// renderer's recursion, which `run` calls with its own frame below.
+#[inline(never)]
+fn write_header() -> Result<(), ()> {
+    let mut out = console::Stdout::open().ok_or(())?;
+    let (mut width, mut height) = ([0; console::DIGITS], [0; console::DIGITS]);
+    let header: [&[u8]; 5] = [
+        b"P6\n",
+        console::decimal(u64::from(WIDTH), &mut width),
+        b" ",
+        console::decimal(u64::from(HEIGHT), &mut height),
+        b"\n255\n",
+    ];
+    for part in header {
+        out.write(part)?;
+    }
+    Ok(())
 }
+
+/// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer).
+///
+/// Each row opens the stdout it writes to, as each report line opens its stderr
+/// (`console::Report`): a handle kept here and written through `&mut self` would leave
+/// semihosting's check that its descriptor is not -1 unproved, and a reachable panic in the
+/// image (the `panic-never` build would not link).
+struct PpmRows;
 
 impl ScanlineSink for PpmRows {
     type Error = ();
 
+    // Out of line: its byte buffer is on the stack only while a row is written, not under
+    // the renderer's recursion (inlined into the render loop, it sat in `run`'s frame).
+    #[inline(never)]
     fn write_scanline(&mut self, _y: u32, row: &[Rgb8]) -> Result<(), ()> {
         const PIXELS: usize = 32;
+        let mut out = console::Stdout::open().ok_or(())?;
         let mut bytes = [0u8; 3 * PIXELS];
         for pixels in row.chunks(PIXELS) {
             let mut used = 0;
-            for (pixel, out) in pixels.iter().zip(bytes.chunks_exact_mut(3)) {
-                if let [r, g, b] = out {
+            for (pixel, slot) in pixels.iter().zip(bytes.chunks_exact_mut(3)) {
+                if let [r, g, b] = slot {
                     (*r, *g, *b) = (pixel.r, pixel.g, pixel.b);
                     used += 3;
                 }
             }
-            self.out.write(bytes.get(..used).ok_or(())?)?;
+            out.write(bytes.get(..used).ok_or(())?)?;
         }
         Ok(())
     }
