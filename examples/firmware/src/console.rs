@@ -16,17 +16,15 @@ fn write_all<W: io::Write>(out: &mut W, mut bytes: &[u8]) -> Result<(), ()> {
     Ok(())
 }
 
-/// The semihosting stdout, QEMU's standard output: where the picture goes.
-pub(crate) struct Stdout(io::Stdout);
-
-impl Stdout {
-    pub(crate) fn open() -> Option<Self> {
-        io::stdout().ok().map(Self)
-    }
-
-    pub(crate) fn write(&mut self, bytes: &[u8]) -> Result<(), ()> {
-        write_all(&mut self.0, bytes)
-    }
+/// Writes all of `bytes` to the semihosting stdout, QEMU's standard output, where the picture
+/// goes. Each call opens the stdout it writes to (and closes it), as each report line opens
+/// its stderr ([`Report`]): a handle kept by the caller and written through a `&mut` would
+/// leave semihosting's check that its descriptor is not -1 unproved, and a reachable panic
+/// in the image. Out of line: one copy of the semihosting calls for the header and the rows.
+#[inline(never)]
+pub(crate) fn write_stdout(bytes: &[u8]) -> Result<(), ()> {
+    let mut out = io::stdout().map_err(|_| ())?;
+    write_all(&mut out, bytes)
 }
 
 /// Writes `parts` one after another to the semihosting stderr, ignoring failure (there is

@@ -44,7 +44,7 @@ fn run() -> ! {
         Ok(renderer) => renderer,
         Err(_) => fail(b"the baked scene or its settings were refused"),
     };
-    if write_header().is_err() {
+    if console::write_stdout(HEADER.0.get(..HEADER.1).unwrap_or(&[])).is_err() {
         fail(b"writing the PPM header to the semihosting stdout failed");
     }
 
@@ -79,32 +79,41 @@ fn run() -> ! {
     board::exit(0)
 }
 
-/// The PPM header, a part at a time. Out of line, like [`PpmRows::write_scanline`]: what it
-/// needs (the stdout, the digits) is on the stack only while it runs, not under the
-/// renderer's recursion, which `run` calls with its own frame below.
-#[inline(never)]
-fn write_header() -> Result<(), ()> {
-    let mut out = console::Stdout::open().ok_or(())?;
-    let (mut width, mut height) = ([0; console::DIGITS], [0; console::DIGITS]);
-    let header: [&[u8]; 5] = [
-        b"P6\n",
-        console::decimal(u64::from(WIDTH), &mut width),
-        b" ",
-        console::decimal(u64::from(HEIGHT), &mut height),
-        b"\n255\n",
-    ];
-    for part in header {
-        out.write(part)?;
+/// The PPM header, `P6\n{WIDTH} {HEIGHT}\n255\n`, made at compile time: the bytes and how
+/// many of them are used.
+const HEADER: ([u8; 32], usize) = {
+    let mut bytes = [0u8; 32];
+    let mut len = 0;
+    let parts: [&[u8]; 3] = [b"P6\n", b" ", b"\n255\n"];
+    let sides = [WIDTH, HEIGHT];
+    let mut part = 0;
+    while part < parts.len() {
+        let mut i = 0;
+        while i < parts[part].len() {
+            bytes[len] = parts[part][i];
+            len += 1;
+            i += 1;
+        }
+        if part < sides.len() {
+            // The side's decimal digits, most significant first.
+            let side = sides[part];
+            let mut power = 1;
+            while power <= side / 10 {
+                power *= 10;
+            }
+            while power > 0 {
+                bytes[len] = b'0' + (side / power % 10) as u8;
+                len += 1;
+                power /= 10;
+            }
+        }
+        part += 1;
     }
-    Ok(())
-}
+    (bytes, len)
+};
 
-/// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer).
-///
-/// Each row opens the stdout it writes to, as each report line opens its stderr
-/// (`console::Report`): a handle kept here and written through `&mut self` would leave
-/// semihosting's check that its descriptor is not -1 unproved, and a reachable panic in the
-/// image (the `panic-never` build would not link).
+/// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer),
+/// each part through [`console::write_stdout`].
 struct PpmRows;
 
 impl ScanlineSink for PpmRows {
@@ -115,7 +124,6 @@ impl ScanlineSink for PpmRows {
     #[inline(never)]
     fn write_scanline(&mut self, _y: u32, row: &[Rgb8]) -> Result<(), ()> {
         const PIXELS: usize = 32;
-        let mut out = console::Stdout::open().ok_or(())?;
         let mut bytes = [0u8; 3 * PIXELS];
         for pixels in row.chunks(PIXELS) {
             let mut used = 0;
@@ -125,7 +133,7 @@ impl ScanlineSink for PpmRows {
                     used += 3;
                 }
             }
-            out.write(bytes.get(..used).ok_or(())?)?;
+            console::write_stdout(bytes.get(..used).ok_or(())?)?;
         }
         Ok(())
     }
