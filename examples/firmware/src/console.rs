@@ -21,6 +21,7 @@ fn write_all<W: io::Write>(out: &mut W, mut bytes: &[u8]) -> Result<(), ()> {
 /// its stderr ([`Report`]): a handle kept by the caller and written through a `&mut` would
 /// leave semihosting's check that its descriptor is not -1 unproved, and a reachable panic
 /// in the image. Out of line: one copy of the semihosting calls for the header and the rows.
+#[cfg(not(feature = "oled"))]
 #[inline(never)]
 pub(crate) fn write_stdout(bytes: &[u8]) -> Result<(), ()> {
     let mut out = io::stdout().map_err(|_| ())?;

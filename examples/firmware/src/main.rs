@@ -14,9 +14,15 @@
 
 mod board;
 mod console;
+#[cfg(feature = "oled")]
+mod oled;
+#[cfg(all(feature = "oled", not(board = "lm3s6965evb")))]
+compile_error!("feature `oled` drives the LM3S6965 board's display: build for thumbv7m-none-eabi");
 mod stack;
 
-use cardray::{Real, Rgb8, ScanlineSink, render_rows};
+#[cfg(not(feature = "oled"))]
+use cardray::ScanlineSink;
+use cardray::{Real, Rgb8, render_rows};
 
 mod scene {
     // The bake writes every constant a firmware might want; this one uses a few.
@@ -44,13 +50,20 @@ fn run() -> ! {
         Ok(renderer) => renderer,
         Err(_) => fail(b"the baked scene or its settings were refused"),
     };
+    #[cfg(not(feature = "oled"))]
     if console::write_stdout(HEADER.0.get(..HEADER.1).unwrap_or(&[])).is_err() {
         fail(b"writing the PPM header to the semihosting stdout failed");
     }
 
     let started = clock.instructions();
     let mut row = [Rgb8::new(0, 0, 0); WIDTH as usize];
+    #[cfg(not(feature = "oled"))]
     let mut sink = PpmRows;
+    // With feature `oled`, the rows go to the board's display instead of the PPM stream.
+    #[cfg(feature = "oled")]
+    let mut display = oled::Ssd0323::init();
+    #[cfg(feature = "oled")]
+    let mut sink = cardray::output::DrawTargetSink::new(&mut display);
     let stats = match render_rows(&renderer, &mut row, &mut sink) {
         Ok(stats) => stats,
         Err(_) => fail(b"rendering or writing a row failed"),
@@ -76,9 +89,22 @@ fn run() -> ! {
     report.number("instructions", instructions);
     report.number("stack_bytes", stack_bytes as u64);
     report.number("stack_region_bytes", painted.region_bytes() as u64);
+    #[cfg(feature = "oled")]
+    {
+        report.text("oled", b"drawn");
+        oled::wait()
+    }
+    #[cfg(not(feature = "oled"))]
     board::exit(0)
 }
 
+#[cfg(feature = "oled")]
+const _: () = assert!(
+    WIDTH <= oled::WIDTH && HEIGHT <= oled::HEIGHT,
+    "the OLED is 128 x 64 pixels: bake the scene with CARDRAY_SIZE=128 CARDRAY_HEIGHT=64"
+);
+
+#[cfg(not(feature = "oled"))]
 /// The PPM header, `P6\n{WIDTH} {HEIGHT}\n255\n`, made at compile time: the bytes and how
 /// many of them are used.
 const HEADER: ([u8; 32], usize) = {
@@ -112,10 +138,12 @@ const HEADER: ([u8; 32], usize) = {
     (bytes, len)
 };
 
+#[cfg(not(feature = "oled"))]
 /// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer),
 /// each part through [`console::write_stdout`].
 struct PpmRows;
 
+#[cfg(not(feature = "oled"))]
 impl ScanlineSink for PpmRows {
     type Error = ();
 
