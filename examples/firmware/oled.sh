@@ -50,7 +50,7 @@ log=$out_dir/$name.log
 capture=$out_dir/$name.screen.ppm
 host_ppm=$out_dir/$name.host.ppm
 socket=$out_dir/monitor.sock
-rm -f "$capture" "$socket"
+rm -f "$capture" "$socket" "$log"
 
 quiet=()
 [[ -n ${QUIET:-} ]] && quiet=(--quiet)
@@ -87,7 +87,13 @@ def alive():
 def fail(message):
     sys.exit(f"oled.sh: {message}")
 
-while b"oled: drawn\n" not in open(log, "rb").read():
+def drawn():
+    try:
+        return b"oled: drawn\n" in open(log, "rb").read()
+    except FileNotFoundError:
+        return False
+
+while not drawn():
     if not alive():
         fail("QEMU exited before the picture was drawn")
     if time.monotonic() > deadline:
@@ -110,10 +116,16 @@ until_prompt()
 monitor.sendall(f"screendump {capture}\n".encode())
 until_prompt()
 monitor.sendall(b"quit\n")
+# QEMU closes the monitor when it quits.
+while monitor.recv(4096):
+    pass
 monitor.close()
 EOF
 status=$?
 set -e
+# QEMU has quit (or is stopped here: the firmware waits for ever after drawing).
+for _ in {1..50}; do kill -0 "$qemu" 2>/dev/null || break; sleep 0.1; done
+kill "$qemu" 2>/dev/null || true
 wait "$qemu" 2>/dev/null || true
 trap - EXIT
 if [[ $status -ne 0 || ! -s $capture ]]; then
