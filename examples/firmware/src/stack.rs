@@ -4,8 +4,9 @@
 //! stack counts as used (the runtime's start-up frames, `run`, the renderer's recursion and
 //! the semihosting calls).
 //!
-//! This is the firmware's one use of raw memory access: the stack below the current frame
-//! is memory no Rust object owns, so it can only be reached through pointers.
+//! With the OLED's registers (`oled.rs`), the firmware's only raw memory access: the stack
+//! below the current frame is memory no Rust object owns, so it can only be reached through
+//! pointers.
 
 #![allow(unsafe_code)]
 
