@@ -18,6 +18,9 @@
 #   NATIVE_TARGET_DIR=DIR cargo's target directory for that build (default: <repo>/target-native)
 #   BASELINE=BIN          also time this cardray binary (say, a copy of the release binary
 #                         before a change: before and after side by side in one run)
+#   PORTABLE=1            also time the release binary with CARDRAY_SIMD=portable (wide's
+#                         SSE2 lanes, the fallback when the CPU has no AVX2; by default the
+#                         binary runs the fastest lanes its CPU has, found at run time)
 set -euo pipefail
 
 die() {
@@ -99,6 +102,11 @@ if [[ -z ${C_ONLY:-} ]]; then
         CMDS+=("'$NATIVE_CARDRAY' render '$SCENE' -o '$TMP/out.ppm'"
             "'$NATIVE_CARDRAY' render '$SCENE' -o '$TMP/out.ppm' --real f32")
     fi
+    if [[ -n ${PORTABLE:-} ]]; then
+        NAMES+=("cardray render, f64, CARDRAY_SIMD=portable" "cardray render, f32, CARDRAY_SIMD=portable")
+        CMDS+=("CARDRAY_SIMD=portable '$CARDRAY' render '$SCENE' -o '$TMP/out.ppm'"
+            "CARDRAY_SIMD=portable '$CARDRAY' render '$SCENE' -o '$TMP/out.ppm' --real f32")
+    fi
     if [[ -n $BASELINE ]]; then
         NAMES+=("baseline cardray, f64" "baseline cardray, f32")
         CMDS+=("'$BASELINE' render '$SCENE' -o '$TMP/out.ppm'"
@@ -154,6 +162,15 @@ if [[ -z ${C_ONLY:-} ]]; then
         ppm_pixels "$TMP/$real.ppm" "$TMP/$real.rgb"
     done
     IDENT=$(differ "$TMP/minray-c-nofma.rgb" "$TMP/f64.rgb")
+    # Every lane set the CPU runs makes the same bytes (the tests check it too).
+    for simd in scalar portable; do
+        for real in f64 f32; do
+            CARDRAY_SIMD=$simd "$CARDRAY" render "$SCENE" -o "$TMP/$simd-$real.ppm" --real "$real" \
+                || die "'CARDRAY_SIMD=$simd cardray render $SCENE -o ... --real $real' failed"
+            cmp -s "$TMP/$real.ppm" "$TMP/$simd-$real.ppm" \
+                || die "CARDRAY_SIMD=$simd makes another $real picture than the default lanes"
+        done
+    done
     DETAIL="cardray f64 vs C -march=native (FMA-contracted): $(differ "$TMP/minray-c.rgb" "$TMP/f64.rgb")
 cardray f32 vs C -ffp-contract=off: $(differ "$TMP/minray-c-nofma.rgb" "$TMP/f32.rgb") (f32 is not meant to match)
 $DETAIL"
@@ -220,6 +237,7 @@ CPU=$(grep -m1 'model name' /proc/cpuinfo 2>/dev/null | cut -d: -f2- | sed 's/^ 
     echo "- machine: $(uname -m), $CPU, nproc $(nproc)"
     echo "- load average at the end: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo unknown)"
     echo "- scene: examples/scenes/minray.h (512x512, depth 3, listing constants)"
+    echo "- cardray's lanes: the best this CPU has ($(grep -qw avx2 /proc/cpuinfo 2>/dev/null && echo "AVX2" || echo "no AVX2: portable"), found at run time)"
     echo "- timing: $TOOL"
     echo
     echo "| command | median ms | ratio vs C | C (-ffp-contract=off) / this, wall | CPU ms (user + sys) | C (-ffp-contract=off) / this, CPU |"

@@ -19,6 +19,9 @@
 #                         (Debian's POV-Ray is a generic x86-64 build; default: not)
 #   BASELINE=BIN          also time this cardray binary (say, a copy of the release binary
 #                         before a change: before and after side by side in one run)
+#   PORTABLE=1            also time the release binary with CARDRAY_SIMD=portable (wide's
+#                         SSE2 lanes, the fallback when the CPU has no AVX2; by default the
+#                         binary runs the fastest lanes its CPU has, found at run time)
 # POV-Ray is Debian's `povray` package (apt-get install povray). Exits non-zero when a build
 # or a render fails; skips (exit 0, with a message) when ../shared or povray is missing.
 set -euo pipefail
@@ -96,6 +99,10 @@ if [[ $NATIVE != 0 ]]; then
     NAMES+=("cardray, f64, target-cpu=native")
     CMDS+=("'$NATIVE_CARDRAY' render '$SCENE' -o '$TMP/cornell-native.png' --threads $THREADS 2>/dev/null")
 fi
+if [[ -n ${PORTABLE:-} ]]; then
+    NAMES+=("cardray, f64, CARDRAY_SIMD=portable")
+    CMDS+=("CARDRAY_SIMD=portable '$CARDRAY' render '$SCENE' -o '$TMP/cornell-portable.png' --threads $THREADS 2>/dev/null")
+fi
 if [[ -n $BASELINE ]]; then
     NAMES+=("baseline cardray, f64")
     CMDS+=("'$BASELINE' render '$SCENE' -o '$TMP/cornell-baseline.png' --threads $THREADS 2>/dev/null")
@@ -107,7 +114,7 @@ for ((i = 1; i < ${#CMDS[@]}; i++)); do
     bash -c "${CMDS[$i]}" || die "${NAMES[$i]} failed on $SCENE"
 done
 # Every cardray build must make the same picture.
-for other in "$TMP"/cornell-native.png "$TMP"/cornell-baseline.png; do
+for other in "$TMP"/cornell-native.png "$TMP"/cornell-portable.png "$TMP"/cornell-baseline.png; do
     [[ ! -f $other ]] || cmp -s "$TMP/cornell.png" "$other" || die "$other differs from $TMP/cornell.png"
 done
 
@@ -155,6 +162,7 @@ speedup() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.2f", a / b }'; }
     echo "- load average at the end: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo unknown)"
     echo "- scenes: examples/scenes/cornell.toml and \$SHARED/reference/cornell.pov, 512x512, 16 jittered camera rays a pixel, 4x4 area light samples; $THREADS threads each"
     echo "- POV-Ray: povray ${ARGS[*]}"
+    echo "- cardray's lanes: the best this CPU has ($(grep -qw avx2 /proc/cpuinfo 2>/dev/null && echo "AVX2" || echo "no AVX2: portable"), found at run time)"
     echo "- timing: $TOOL"
     echo
     echo "| command | wall s (median) | CPU s (user + sys) | POV-Ray / this, wall | POV-Ray / this, CPU |"

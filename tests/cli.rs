@@ -691,3 +691,52 @@ fn bench_rays_prints_one_line_of_figures() {
         stderr(&out)
     );
 }
+
+/// `CARDRAY_SIMD` picks the lanes of the packets of rays: every lane set this CPU runs gives
+/// the scalar path's bytes, in both renderers and both float formats; a name it does not know
+/// or a lane set the CPU lacks is refused before anything is written.
+#[test]
+fn every_simd_lane_set_gives_the_scalar_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let render = |simd: &str, scene: &str, extra: &[&str], name: &str| {
+        let out_path = dir.path().join(name);
+        let mut args = vec!["render", scene, "-o", path_str(&out_path), "--quiet"];
+        args.extend_from_slice(extra);
+        let out = Command::new(env!("CARGO_BIN_EXE_cardray"))
+            .args(&args)
+            .env("CARDRAY_SIMD", simd)
+            .output()
+            .expect("running cardray");
+        (out, std::fs::read(&out_path).ok())
+    };
+    let jobs: [(String, &[&str]); 3] = [
+        (minray_h(), &["--size", "61", "--real", "f64"]),
+        (minray_h(), &["--size", "61", "--real", "f32"]),
+        (example("cornell.toml"), &["--size", "40"]),
+    ];
+    for (i, (scene, extra)) in jobs.iter().enumerate() {
+        let name = format!("{i}.ppm");
+        let (out, scalar) = render("scalar", scene, extra, &name);
+        assert!(out.status.success(), "{}", stderr(&out));
+        for simd in cardray::Simd::ALL.into_iter().filter(|s| s.supported()) {
+            let (out, bytes) = render(simd.name(), scene, extra, &format!("{i}-{simd}.ppm"));
+            assert!(out.status.success(), "{simd}: {}", stderr(&out));
+            assert!(
+                bytes == scalar,
+                "{simd} differs from scalar on {scene} {extra:?}"
+            );
+        }
+    }
+    let (out, bytes) = render("sse9", &minray_h(), &[], "bad.ppm");
+    assert!(!out.status.success() && bytes.is_none());
+    assert!(
+        stderr(&out).contains("CARDRAY_SIMD: unknown lanes \"sse9\""),
+        "{}",
+        stderr(&out)
+    );
+    if let Some(missing) = cardray::Simd::ALL.into_iter().find(|s| !s.supported()) {
+        let (out, bytes) = render(missing.name(), &minray_h(), &[], "bad.ppm");
+        assert!(!out.status.success() && bytes.is_none());
+        assert!(stderr(&out).contains("cannot run"), "{}", stderr(&out));
+    }
+}

@@ -37,7 +37,8 @@
 //! # Ok::<(), cardray::RenderError<core::convert::Infallible>>(())
 //! ```
 #![no_std]
-// `deny`, not `forbid`: the one exception is `num::hw_sqrt`, the FPU's square root.
+// `deny`, not `forbid`: the exceptions are `num::hw_sqrt`, the FPU's square root, and
+// `simd::avx`, the AVX lanes chosen at run time.
 #![deny(unsafe_code)]
 
 pub mod accel;
@@ -49,6 +50,7 @@ pub mod observe;
 pub mod output;
 pub mod pipeline;
 pub mod shapes;
+pub mod simd;
 pub mod whitted;
 
 pub use error::{RenderError, SceneError};
@@ -58,6 +60,7 @@ pub use num::Fast;
 pub use num::{Q16_16, Q32_32, Real};
 pub use output::{FnSink, Rgb8, ScanlineSink};
 pub use pipeline::{MAX_DEPTH, MAX_SIDE, PixelRenderer, RenderStats, render_rows};
+pub use simd::{Simd, UnsupportedSimd};
 
 /// The README's Rust examples, compiled and run as doc tests so they stay true.
 #[cfg(doctest)]

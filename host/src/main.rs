@@ -266,6 +266,10 @@ enum StrategyArg {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(message) = choose_simd(std::env::var_os("CARDRAY_SIMD")) {
+        eprintln!("cardray: {message}");
+        return ExitCode::FAILURE;
+    }
     // Ctrl-C, a kill or a closed terminal removes the file being written.
     if let Err(e) = output::remove_unfinished_files_on_signals() {
         eprintln!(
@@ -306,6 +310,25 @@ fn bake_command(args: &BakeArgs) -> Result<(), String> {
             .map_err(|e| e.to_string())?;
     }
     cardray_host::bake::bake_file(&args.scene, &args.output, &choices)
+}
+
+/// `CARDRAY_SIMD=scalar|portable|avx2`: the lanes the packets of rays run in (the same
+/// bytes in each; by default the fastest this CPU has, `cardray::Simd::best`).
+fn choose_simd(name: Option<std::ffi::OsString>) -> Result<(), String> {
+    let Some(name) = name else {
+        return Ok(());
+    };
+    let names = cardray::Simd::ALL.map(cardray::Simd::name).join(", ");
+    let simd = name
+        .to_str()
+        .and_then(cardray::Simd::from_name)
+        .ok_or_else(|| format!("CARDRAY_SIMD: unknown lanes {name:?} (one of {names})"))?;
+    simd.choose().map_err(|e| {
+        format!(
+            "CARDRAY_SIMD: {e} (this one can: {})",
+            cardray::Simd::best()
+        )
+    })
 }
 
 /// Exit status 0, or the message on standard error and status 1.

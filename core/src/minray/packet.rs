@@ -15,11 +15,13 @@
 //! the scalar order, so every pixel ends with the scalar path's bits (the tests below
 //! compare every pixel).
 //!
-//! The lanes are [`wide`]'s portable vectors: `f64x4` and `f32x8`, which are AVX registers
-//! when the build enables AVX (`-C target-cpu=native`), pairs of SSE2 registers on any other
-//! x86-64, NEON on AArch64, and plain arrays elsewhere. `f64` and `f32` take this path; the
-//! other formats, and firmware (built without the feature), take the scalar one. The lane
-//! types are picked by [`core::any::Any`] on the format, which costs nothing once compiled.
+//! The lanes are [`crate::simd`]'s choice ([`Simd::chosen`]): [`wide`]'s portable vectors
+//! `f64x4` and `f32x8` (pairs of SSE2 registers on x86-64 unless the build enables AVX,
+//! NEON on AArch64), or on an x86-64 found at run time to have AVX2 one AVX register each,
+//! the kernels then compiled a second time for AVX2 ([`Lanes::enter`]). `f64` and `f32` take
+//! this path; the other formats, firmware (built without the feature) and [`Simd::Scalar`]
+//! take the scalar one. The lane types are picked by [`core::any::Any`] on the format, which
+//! costs nothing once compiled.
 
 use core::any::Any;
 use core::ops::{Add, BitAnd, Div, Mul, Neg, Sub};
@@ -31,15 +33,19 @@ use super::hit_strategy::HitStrategy;
 use super::sphere::Sphere;
 use super::tracer::Tracer;
 use super::variant::RootRules;
-use crate::geom::{SIMD_LANES, offset_point};
+use crate::geom::offset_point;
 use crate::output::Rgb8;
+#[cfg(target_arch = "x86_64")]
+use crate::simd::avx::{Avx2, F32x8, F64x4};
+use crate::simd::{SIMD_LANES, Simd};
 use crate::{Real, Vec3};
 
 /// The most lanes of any format (`f32x8`).
 const MAX_LANES: usize = 8;
 
-/// Renders row `y` into `row` (exactly the picture width long) with packets of rays, if
-/// the format has lanes; `false` (and `row` untouched) if not.
+/// Renders row `y` into `row` (exactly the picture width long) with packets of rays in the
+/// process's lanes ([`Simd::chosen`]), if the format has lanes; `false` (and `row`
+/// untouched) if not.
 pub(super) fn render_row<R: Real>(
     tracer: &Tracer<'_, R>,
     camera: &Camera<R>,
@@ -47,11 +53,32 @@ pub(super) fn render_row<R: Real>(
     y: u32,
     row: &mut [Rgb8],
 ) -> bool {
-    if !SIMD_LANES {
+    render_row_in(Simd::chosen(), tracer, camera, depth, y, row)
+}
+
+/// [`render_row`] in the lanes `simd` (an unsupported choice takes the next one down).
+fn render_row_in<R: Real>(
+    simd: Simd,
+    tracer: &Tracer<'_, R>,
+    camera: &Camera<R>,
+    depth: u32,
+    y: u32,
+    row: &mut [Rgb8],
+) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if simd == Simd::Avx2
+        && let Some(avx) = Avx2::detect()
+    {
+        return avx.run(|| {
+            row_in::<R, F64x4>(avx, tracer, camera, depth, y, row)
+                || row_in::<R, F32x8>(avx, tracer, camera, depth, y, row)
+        });
+    }
+    if simd == Simd::Scalar || !SIMD_LANES {
         return false;
     }
-    row_in::<R, f64x4>(tracer, camera, depth, y, row)
-        || row_in::<R, f32x8>(tracer, camera, depth, y, row)
+    row_in::<R, f64x4>((), tracer, camera, depth, y, row)
+        || row_in::<R, f32x8>((), tracer, camera, depth, y, row)
 }
 
 /// The most lights [`sees`] answers for at once.
@@ -66,7 +93,28 @@ pub(super) fn sees<R: Real>(
     dirs: &[Vec3<R>; LIGHTS],
     count: usize,
 ) -> Option<u32> {
-    if !SIMD_LANES {
+    sees_with(Simd::chosen(), tracer, origin, targets, dirs, count)
+}
+
+/// [`sees`] in the lanes `simd` (an unsupported choice takes the next one down).
+fn sees_with<R: Real>(
+    simd: Simd,
+    tracer: &Tracer<'_, R>,
+    origin: Vec3<R>,
+    targets: &[usize; LIGHTS],
+    dirs: &[Vec3<R>; LIGHTS],
+    count: usize,
+) -> Option<u32> {
+    #[cfg(target_arch = "x86_64")]
+    if simd == Simd::Avx2
+        && let Some(avx) = Avx2::detect()
+    {
+        return avx.run(|| {
+            sees_in::<R, F64x4>(tracer, origin, targets, dirs, count)
+                .or_else(|| sees_in::<R, F32x8>(tracer, origin, targets, dirs, count))
+        });
+    }
+    if simd == Simd::Scalar || !SIMD_LANES {
         return None;
     }
     sees_in::<R, f64x4>(tracer, origin, targets, dirs, count)
@@ -85,7 +133,8 @@ fn cast_ref<S: Any, T: Any>(value: &S) -> Option<&T> {
     (value as &dyn Any).downcast_ref::<T>()
 }
 
-/// The lane operations the kernels need of a vector type: `wide`'s, by name.
+/// The lane operations the kernels need of a vector type: `wide`'s, by name (which the AVX
+/// lanes of [`crate::simd::avx`] share).
 trait Lanes:
     Copy
     + Add<Output = Self>
@@ -112,13 +161,23 @@ trait Lanes:
     fn select(self, t: Self, f: Self) -> Self;
     /// A comparison's mask as bits, lane 0 the lowest.
     fn bits(self) -> u32;
+    /// What entering the lanes' code needs: `()`, or the proof that the CPU has AVX2.
+    type Token: Copy;
+    /// `f()` in code compiled for these lanes: where the recursion of the ray tree re-enters
+    /// (a function compiled for AVX2 calls the next level through this).
+    fn enter<O>(token: Self::Token, f: impl FnOnce() -> O) -> O;
 }
 
 macro_rules! lanes {
-    ($lanes:ty, $real:ty, $n:literal) => {
+    ($lanes:ty, $real:ty, $n:literal, $token:ty, |$t:ident, $f:ident| $enter:expr) => {
         impl Lanes for $lanes {
             type Real = $real;
             const N: usize = $n;
+            type Token = $token;
+            #[inline(always)]
+            fn enter<O>($t: $token, $f: impl FnOnce() -> O) -> O {
+                $enter
+            }
             #[inline(always)]
             fn splat(value: $real) -> Self {
                 <$lanes>::splat(value)
@@ -167,8 +226,12 @@ macro_rules! lanes {
     };
 }
 
-lanes!(f64x4, f64, 4);
-lanes!(f32x8, f32, 8);
+lanes!(f64x4, f64, 4, (), |_token, f| f());
+lanes!(f32x8, f32, 8, (), |_token, f| f());
+#[cfg(target_arch = "x86_64")]
+lanes!(F64x4, f64, 4, Avx2, |avx, f| avx.run(f));
+#[cfg(target_arch = "x86_64")]
+lanes!(F32x8, f32, 8, Avx2, |avx, f| avx.run(f));
 
 /// The set lanes of `bits`, lowest first.
 #[inline(always)]
@@ -366,6 +429,7 @@ impl<'s, T: Real, R: Real + 'static> Job<'s, T, R> {
     /// (black in the other lanes).
     fn trace<V: Lanes<Real = R>>(
         &self,
+        token: V::Token,
         level: u32,
         rays: &Rays<R>,
         open: u32,
@@ -373,14 +437,22 @@ impl<'s, T: Real, R: Real + 'static> Job<'s, T, R> {
         let Some(level) = level.checked_sub(1) else {
             return [Vec3::ZERO; MAX_LANES];
         };
-        let (origin, dir) = rays.lanes::<V>();
-        let (best, tmin) = self.nearest(&origin, &dir);
-        self.shade::<V>(level, rays, &best, &tmin, open)
+        V::enter(
+            token,
+            #[inline(always)]
+            || {
+                let (origin, dir) = rays.lanes::<V>();
+                let (best, tmin) = self.nearest(&origin, &dir);
+                self.shade::<V>(token, level, rays, &best, &tmin, open)
+            },
+        )
     }
 
     /// `Tracer::shade(level, ...)` for the lanes set in `open`, given their nearest hits.
+    #[inline(always)]
     fn shade<V: Lanes<Real = R>>(
         &self,
+        token: V::Token,
         level: u32,
         rays: &Rays<R>,
         best: &[usize; MAX_LANES],
@@ -517,7 +589,7 @@ impl<'s, T: Real, R: Real + 'static> Job<'s, T, R> {
             }
         }
         if going != 0 {
-            let seen = self.trace::<V>(level, &next, going);
+            let seen = self.trace::<V>(token, level, &next, going);
             for lane in each(going) {
                 if let (Some(c), Some(Some(s)), Some(r)) =
                     (colour.get_mut(lane), sphere.get(lane), seen.get(lane))
@@ -553,7 +625,7 @@ impl<'s, T: Real, R: Real + 'static> Job<'s, T, R> {
         }
         if glass != 0 {
             let seen = if going != 0 {
-                self.trace::<V>(level, &next, going)
+                self.trace::<V>(token, level, &next, going)
             } else {
                 [Vec3::ZERO; MAX_LANES]
             };
@@ -612,8 +684,10 @@ impl<'s, T: Real, R: Real + 'static> Job<'s, T, R> {
     }
 }
 
-/// [`render_row`] in the lanes `V`, if the format is theirs.
+/// [`render_row`] in the lanes `V`, if the format is theirs (called in their code).
+#[inline(always)]
 fn row_in<R: Real, V: Lanes>(
+    token: V::Token,
     tracer: &Tracer<'_, R>,
     camera: &Camera<R>,
     depth: u32,
@@ -650,7 +724,7 @@ fn row_in<R: Real, V: Lanes>(
                 (zero + a * dz).store(),
             ],
         };
-        let colours = job.trace::<V>(depth, &rays, (1 << V::N) - 1);
+        let colours = job.trace::<V>(token, depth, &rays, (1 << V::N) - 1);
         for (p, c) in pixels.iter_mut().zip(&colours) {
             *p = Rgb8::new(c.x.quantise(), c.y.quantise(), c.z.quantise());
         }
@@ -664,7 +738,9 @@ fn row_in<R: Real, V: Lanes>(
     true
 }
 
-/// [`sees`] in the lanes `V`, if the format is theirs: `V::N` targets at a time.
+/// [`sees`] in the lanes `V`, if the format is theirs: `V::N` targets at a time (called in
+/// their code).
+#[inline(always)]
 fn sees_in<R: Real, V: Lanes>(
     tracer: &Tracer<'_, R>,
     origin: Vec3<R>,
@@ -743,10 +819,13 @@ mod tests {
                     let r = Renderer::new(&scene, &settings).unwrap();
                     let mut row = [Rgb8::default(); 64];
                     let row = &mut row[..width as usize];
-                    for y in 0..height {
-                        assert!(render_row(&r.tracer, &r.camera, r.depth, y, row));
-                        for (x, p) in row.iter().enumerate() {
-                            assert_eq!(*p, r.pixel(x as u32, y), "{width}x{height} {x},{y}");
+                    for simd in lane_sets() {
+                        for y in 0..height {
+                            assert!(render_row_in(simd, &r.tracer, &r.camera, r.depth, y, row));
+                            for (x, p) in row.iter().enumerate() {
+                                let at = (width, height, x, y);
+                                assert_eq!(*p, r.pixel(x as u32, y), "{simd} {at:?}");
+                            }
                         }
                     }
                 }
@@ -802,10 +881,14 @@ mod tests {
                     };
                     rendered += 1;
                     let mut row = [Rgb8::default(); 29];
-                    for y in 0..13 {
-                        assert!(render_row(&r.tracer, &r.camera, r.depth, y, &mut row));
-                        for (x, p) in row.iter().enumerate() {
-                            assert_eq!(*p, r.pixel(x as u32, y), "round {round} {x},{y}");
+                    for simd in lane_sets() {
+                        for y in 0..13 {
+                            let (t, c) = (&r.tracer, &r.camera);
+                            assert!(render_row_in(simd, t, c, r.depth, y, &mut row));
+                            for (x, p) in row.iter().enumerate() {
+                                let at = (round, x, y);
+                                assert_eq!(*p, r.pixel(x as u32, y), "{simd} {at:?}");
+                            }
                         }
                     }
                 }
@@ -866,10 +949,13 @@ mod tests {
                         *dir = Vec3::new(next(), next(), next()).unit();
                     }
                     let count = 1 + round % LIGHTS;
-                    let seen = sees(&t, origin, &targets, &dirs, count).unwrap();
-                    for i in 0..LIGHTS {
-                        let expected = i < count && t.sees(targets[i], origin, dirs[i]);
-                        assert_eq!(seen >> i & 1 == 1, expected, "{origin:?} {:?}", dirs[i]);
+                    for simd in lane_sets() {
+                        let seen = sees_with(simd, &t, origin, &targets, &dirs, count).unwrap();
+                        for i in 0..LIGHTS {
+                            let expected = i < count && t.sees(targets[i], origin, dirs[i]);
+                            let ray = (origin, dirs[i]);
+                            assert_eq!(seen >> i & 1 == 1, expected, "{simd} {ray:?}");
+                        }
                     }
                 }
             }
@@ -893,6 +979,43 @@ mod tests {
         let settings = Settings::square::<crate::Q16_16>(8, 3, Variant::Listing);
         let r = Renderer::new(&scene, &settings).unwrap();
         let mut row = [Rgb8::default(); 8];
-        assert!(!render_row(&r.tracer, &r.camera, r.depth, 0, &mut row));
+        for simd in Simd::ALL {
+            assert!(!render_row_in(
+                simd, &r.tracer, &r.camera, r.depth, 0, &mut row
+            ));
+        }
+    }
+
+    #[test]
+    fn the_scalar_lane_set_takes_the_scalar_path() {
+        let scene = &listing::SCENE;
+        let settings = Settings::square::<f64>(8, 3, Variant::Listing);
+        let r = Renderer::new(scene, &settings).unwrap();
+        let mut row = [Rgb8::default(); 8];
+        assert!(!render_row_in(
+            Simd::Scalar,
+            &r.tracer,
+            &r.camera,
+            r.depth,
+            0,
+            &mut row
+        ));
+        let t = &r.tracer;
+        let none = sees_with(
+            Simd::Scalar,
+            t,
+            Vec3::ZERO,
+            &[0; LIGHTS],
+            &[Vec3::ZERO; LIGHTS],
+            1,
+        );
+        assert_eq!(none, None);
+    }
+
+    /// The lane sets this CPU runs besides the scalar one, which the tests compare them with.
+    fn lane_sets() -> impl Iterator<Item = Simd> {
+        Simd::ALL
+            .into_iter()
+            .filter(|&s| s != Simd::Scalar && s.supported())
     }
 }

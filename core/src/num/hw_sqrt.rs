@@ -7,9 +7,9 @@
 //! the same correctly rounded function in one. `examples/firmware/src/bin/sqrt-check.rs`
 //! compares the two bit for bit under QEMU, since the host cannot run the instruction.
 //!
-//! This module is the only `unsafe` code in cardray: Rust has no safe way to reach the
-//! instruction from `no_std` code (`f32::sqrt` lives in `std`, and `core::arch::arm` has no
-//! square root intrinsic), so it is one line of inline assembly. The `sreg` register class
+//! This module and `simd::avx` are the only `unsafe` code in cardray. Rust has no safe way
+//! to reach the instruction from `no_std` code (`f32::sqrt` lives in `std`, and
+//! `core::arch::arm` has no square root intrinsic), so it is one line of inline assembly. The `sreg` register class
 //! is not available for this target in rustc, so the value passes through a core register
 //! and `s0`, which is declared clobbered.
 #![allow(unsafe_code)]

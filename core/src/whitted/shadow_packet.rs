@@ -12,18 +12,20 @@
 //! validated world a plane's normal normalises and a box face's normal is a unit axis, so
 //! they never turn a hit into a miss. Other shapes and formats are tested ray by ray.
 //!
-//! The lanes are [`wide`]'s `f64x4` and `f32x8` (see [`crate::minray`]'s packets for the
-//! route).
+//! The lanes are [`crate::simd`]'s choice ([`Simd::chosen`]): [`wide`]'s `f64x4` and
+//! `f32x8`, or on an x86-64 with AVX2 (found at run time) one AVX register each, the kernels
+//! then compiled a second time for AVX2.
 
 use core::any::Any;
-
-use wide::{CmpEq, CmpGt, CmpLe, CmpLt, f32x8, f64x4};
 
 use super::object::Object;
 use super::tracer::PACKET;
 use crate::accel::BoundingVolume;
-use crate::geom::{Aabb, SIMD_LANES, Transform};
+use crate::geom::{Aabb, Transform};
 use crate::shapes::Shape;
+#[cfg(target_arch = "x86_64")]
+use crate::simd::avx::{Avx2, F32x8, F64x4};
+use crate::simd::{SIMD_LANES, Simd};
 use crate::{Real, Vec3};
 
 /// `value` as a `T`, when `T` is the type it has.
@@ -71,10 +73,29 @@ impl<R: Real> Rays<R> {
 /// the object's shape or the format has no lane kernel (the caller then tests ray by ray).
 #[inline]
 pub(crate) fn hits<R: Real>(object: &Object<'_, R>, rays: &Rays<R>, open: u32) -> Option<u32> {
-    if !SIMD_LANES {
+    hits_with(Simd::chosen(), object, rays, open)
+}
+
+/// [`hits`] in the lanes `simd` (an unsupported choice takes the next one down).
+#[inline]
+fn hits_with<R: Real>(
+    simd: Simd,
+    object: &Object<'_, R>,
+    rays: &Rays<R>,
+    open: u32,
+) -> Option<u32> {
+    #[cfg(target_arch = "x86_64")]
+    if simd == Simd::Avx2
+        && let Some(avx) = Avx2::detect()
+    {
+        return avx.run(|| {
+            avx2::hits_f64(object, rays, open).or_else(|| avx2::hits_f32(object, rays, open))
+        });
+    }
+    if simd == Simd::Scalar || !SIMD_LANES {
         return None;
     }
-    hits_f64(object, rays, open).or_else(|| hits_f32(object, rays, open))
+    portable::hits_f64(object, rays, open).or_else(|| portable::hits_f32(object, rays, open))
 }
 
 /// Which of the rays `origin + t dirs[i]`, `0 <= t <= t_max[i]`, for the lanes set in `open`,
@@ -96,13 +117,31 @@ pub(crate) fn may_hit<R: Real>(
     rays: &Rays<R>,
     open: u32,
 ) -> Option<u32> {
+    may_hit_with(Simd::chosen(), volume, rays, open)
+}
+
+/// [`may_hit`] in the lanes `simd` (an unsupported choice takes the next one down).
+#[inline]
+fn may_hit_with<R: Real>(
+    simd: Simd,
+    volume: &BoundingVolume<R>,
+    rays: &Rays<R>,
+    open: u32,
+) -> Option<u32> {
     let BoundingVolume::Box(b) = volume else {
         return None;
     };
-    if !SIMD_LANES {
+    #[cfg(target_arch = "x86_64")]
+    if simd == Simd::Avx2
+        && let Some(avx) = Avx2::detect()
+    {
+        return avx
+            .run(|| avx2::may_hit_f64(b, rays, open).or_else(|| avx2::may_hit_f32(b, rays, open)));
+    }
+    if simd == Simd::Scalar || !SIMD_LANES {
         return None;
     }
-    may_hit_f64(b, rays, open).or_else(|| may_hit_f32(b, rays, open))
+    portable::may_hit_f64(b, rays, open).or_else(|| portable::may_hit_f32(b, rays, open))
 }
 
 /// Lanes `shift .. shift + N` of the rays' directions (by component) and lengths.
@@ -123,7 +162,9 @@ fn lanes_at<T: Copy + Default, const N: usize>(
 /// One format's kernels: `$real` scalars in `$lanes` vectors of `$n` lanes.
 macro_rules! shadow_kernel {
     ($hits:ident, $may_hit:ident, $real:ty, $lanes:ty, $n:literal, $scale:expr) => {
-        fn $may_hit<R: Real>(b: &Aabb<R>, rays: &Rays<R>, open: u32) -> Option<u32> {
+        /// [`may_hit`](super::may_hit) in these lanes, if the format is theirs.
+        #[inline(always)]
+        pub(super) fn $may_hit<R: Real>(b: &Aabb<R>, rays: &Rays<R>, open: u32) -> Option<u32> {
             let b = cast::<Aabb<R>, Aabb<$real>>(b)?;
             let rays = cast_ref::<Rays<R>, Rays<$real>>(rays)?;
             let origin = rays.origin;
@@ -169,7 +210,13 @@ macro_rules! shadow_kernel {
             Some(found)
         }
 
-        fn $hits<R: Real>(object: &Object<'_, R>, rays: &Rays<R>, open: u32) -> Option<u32> {
+        /// [`hits`](super::hits) in these lanes, if the format is theirs.
+        #[inline(always)]
+        pub(super) fn $hits<R: Real>(
+            object: &Object<'_, R>,
+            rays: &Rays<R>,
+            open: u32,
+        ) -> Option<u32> {
             let rays = cast_ref::<Rays<R>, Rays<$real>>(rays)?;
             let origin = rays.origin;
             let transform = match &object.transform {
@@ -272,22 +319,42 @@ macro_rules! shadow_kernel {
     };
 }
 
-// The cull's widening: 32 eps per unit of |t| (2^-47 in f64, 2^-18 in f32).
-shadow_kernel!(
-    hits_f64,
-    may_hit_f64,
-    f64,
-    f64x4,
-    4,
-    1.0 / 140_737_488_355_328.0
-);
-shadow_kernel!(hits_f32, may_hit_f32, f32, f32x8, 8, 1.0 / 262_144.0);
+/// The kernels in `wide`'s vectors as compiled.
+mod portable {
+    use super::*;
+    use wide::{CmpEq, CmpGt, CmpLe, CmpLt, f32x8, f64x4};
+
+    // The cull's widening: 32 eps per unit of |t| (2^-47 in f64, 2^-18 in f32).
+    shadow_kernel!(hits_f64, may_hit_f64, f64, f64x4, 4, F64_SLACK);
+    shadow_kernel!(hits_f32, may_hit_f32, f32, f32x8, 8, F32_SLACK);
+}
+
+/// The kernels in AVX registers, inlined into [`Avx2::run`]'s code compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::*;
+
+    shadow_kernel!(hits_f64, may_hit_f64, f64, F64x4, 4, F64_SLACK);
+    shadow_kernel!(hits_f32, may_hit_f32, f32, F32x8, 8, F32_SLACK);
+}
+
+/// The cull's widening: 32 eps per unit of |t| (2^-47 in `f64`, 2^-18 in `f32`).
+const F64_SLACK: f64 = 1.0 / 140_737_488_355_328.0;
+/// See [`F64_SLACK`].
+const F32_SLACK: f32 = 1.0 / 262_144.0;
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::Ray;
     use crate::shapes::{AaBox, Plane};
+
+    /// The lane sets this CPU runs besides the scalar one, which the tests compare them with.
+    fn lane_sets() -> impl Iterator<Item = Simd> {
+        Simd::ALL
+            .into_iter()
+            .filter(|&s| s != Simd::Scalar && s.supported())
+    }
 
     /// Every lane answers what `Object::hits` answers for its ray, for planes and boxes with
     /// and without a transform, in both formats, from random origins and directions (with
@@ -332,11 +399,18 @@ mod tests {
             }
             let open = (round as u32).wrapping_mul(2_654_435_761) >> 24 | 1;
             for object in &objects {
-                let lanes = hits(object, &Rays::new(origin, &dirs, &t_max), open).unwrap();
-                for (i, (&d, &t)) in dirs.iter().zip(&t_max).enumerate() {
-                    let expected =
-                        open >> i & 1 == 1 && object.hits(&Ray::new(origin, d), R::ZERO, t);
-                    assert_eq!(lanes >> i & 1 == 1, expected, "{origin:?} {d:?} {t:?}");
+                for simd in lane_sets() {
+                    let rays = Rays::new(origin, &dirs, &t_max);
+                    let lanes = hits_with(simd, object, &rays, open).unwrap();
+                    for (i, (&d, &t)) in dirs.iter().zip(&t_max).enumerate() {
+                        let expected =
+                            open >> i & 1 == 1 && object.hits(&Ray::new(origin, d), R::ZERO, t);
+                        assert_eq!(
+                            lanes >> i & 1 == 1,
+                            expected,
+                            "{simd} {origin:?} {d:?} {t:?}"
+                        );
+                    }
                 }
             }
         }
@@ -384,8 +458,17 @@ mod tests {
                 *t = r(next() * 4.0);
             }
             let open = (round as u32).wrapping_mul(2_654_435_761) >> 24 | 1;
-            let lanes = may_hit(&volume, &Rays::new(origin, &dirs, &t_max), open).unwrap();
+            let rays = Rays::new(origin, &dirs, &t_max);
+            let lanes = may_hit_with(Simd::Portable, &volume, &rays, open).unwrap();
             assert_eq!(lanes & !open, 0);
+            for simd in lane_sets() {
+                // Every lane set culls alike (the same operations).
+                assert_eq!(
+                    may_hit_with(simd, &volume, &rays, open),
+                    Some(lanes),
+                    "{simd}"
+                );
+            }
             for (i, (&d, &t)) in dirs.iter().zip(&t_max).enumerate() {
                 if open >> i & 1 == 1 && volume.may_hit(&Ray::new(origin, d), R::ZERO, t) {
                     scalar_kept += 1;
