@@ -21,7 +21,14 @@ mod render_world;
 
 /// The business-card ray tracer, done properly.
 #[derive(Debug, Parser)]
-#[command(name = "cardray", version, about, long_about = None)]
+#[command(
+    name = "cardray",
+    version,
+    about,
+    long_about = None,
+    after_help = "Environment: CARDRAY_SIMD=scalar|portable|avx2 picks the SIMD lanes of the \
+                  packets of rays (the same bytes in each; default: the fastest this CPU has)."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

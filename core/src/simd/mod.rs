@@ -24,6 +24,18 @@ pub(crate) const SIMD_LANES: bool = cfg!(any(
 ));
 
 /// The lanes packets of rays run in: a closed set, every one giving the same bytes.
+///
+/// ```
+/// use cardray::Simd;
+///
+/// assert!(Simd::Scalar.supported()); // every build, every CPU
+/// assert!(Simd::best().supported());
+/// // What the command does with `CARDRAY_SIMD=scalar`: every render after this one ray
+/// // at a time, with the same pictures.
+/// Simd::from_name("scalar").unwrap().choose()?;
+/// assert_eq!(Simd::chosen(), Simd::Scalar);
+/// # Ok::<(), cardray::UnsupportedSimd>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Simd {
     /// One ray at a time (firmware, and any build without the feature `simd`).
