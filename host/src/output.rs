@@ -913,7 +913,12 @@ mod tests {
         assert_eq!(e.path, missing);
         assert!(!first.exists());
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
-        assert!(unfinished().is_empty());
+        // Other tests in this process may be writing their own files right now: only this
+        // test's are looked for in the registry.
+        assert!(
+            !unfinished().iter().any(|f| f.temp.starts_with(dir.path())),
+            "a temporary file of this test is still registered"
+        );
     }
 
     #[test]
