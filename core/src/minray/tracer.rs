@@ -96,7 +96,11 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
     /// `<= u` (it would be kept first, and `u` is not strictly nearer) and no earlier sphere
     /// has an accepted root `< u` (it would replace `target`). Any such sphere decides the
     /// question, so the test stops at the first one: a shadowed point usually costs two
-    /// sphere tests instead of all of them. Roots are computed exactly as `intersect`
+    /// sphere tests instead of all of them. The order the others are tested in changes the
+    /// cost, never the answer: the earlier spheres first, then the later ones, which in the
+    /// listing's scene meets the usual blocker (the glass, sphere 0) first (Cortex-M4F,
+    /// listing: 2,628.6 to 2,538.2 instructions a pixel; card 2,134.9 to 2,051.0; other
+    /// orders measured worse: docs/footprint.md). Roots are computed exactly as `intersect`
     /// computes them, so the answer is the same in every number format (NaN roots are
     /// accepted by neither).
     #[inline]
@@ -120,7 +124,7 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
             let v = root(s);
             rules.accepts(v) && v < u
         };
-        !(after.iter().any(blocks_after) || before.iter().any(blocks_before))
+        !(before.iter().any(blocks_before) || after.iter().any(blocks_after))
     }
 
     /// The light at `point` (already off the surface, normal `normal`): the ambient colour
