@@ -7,7 +7,9 @@
 # in-guest instruction count, the stack painted and scanned, sizes from llvm-size), and
 # every run's picture is checked byte for byte against `cardray render`; a mismatch stops
 # the script. Environment: SIZE (default 128), LECTURE_SIZE (default 64), OUT (default
-# docs/footprint.md).
+# docs/footprint.md), HOST_PROFILE (passed to qemu.sh: the host build it compares with;
+# `release` reuses `cargo build --release`'s). The hand-written history of what each change
+# cost, included as it is: docs/footprint-history.md.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -99,12 +101,15 @@ done
 measure "$m4.libm" FEATURES=libm-sqrt "$m4"
 measure "$m4.card" VARIANT=card "$m4"
 measure "$m4.card1" VARIANT=card DEPTH=1 "$m4"
-measure "$m4.listing1" DEPTH=1 "$m4"
+measure "$m4.card2" VARIANT=card DEPTH=2 "$m4"
+measure "$m4.cardsmall" VARIANT=card PROFILE=small "$m4"
 measure "$m4.panic-never" FEATURES=panic-never "$m4"
 # The fifth board: the Cortex-M7 (mps2-an500), double precision in hardware.
 m7=(BOARD=mps2-an500 "$m4")
 measure m7.f32 "${m7[@]}"
+measure m7.small PROFILE=small "${m7[@]}"
 measure m7.f64 REAL=f64 "${m7[@]}"
+measure m7.f64small REAL=f64 PROFILE=small "${m7[@]}"
 measure m7.f64libm REAL=f64 FEATURES=libm-sqrt "${m7[@]}"
 measure m7.card64 REAL=f64 VARIANT=card "${m7[@]}"
 # A mesh in flash: the bunny and its BVH, and the same mesh searched linearly.
@@ -136,46 +141,84 @@ scanline=$((3 * size))
   echo
   echo "## minray, ${size}², depth 3, f32"
   echo
-  echo "| target (QEMU board) | float | instructions/pixel | flash | RAM (data+bss) | stack | RAM + stack | flash, \`small\` | instructions/pixel, \`small\` |"
-  echo "|---|---|---:|---:|---:|---:|---:|---:|---:|"
+  budget=$((1024 + scanline))
+  # met KEY LIMIT VALUE: "met" or "missed"
+  met() { if (($1 <= $2)); then echo met; else echo missed; fi; }
+  echo "| target (QEMU board) | float | instructions/pixel | flash | RAM (data+bss) | stack | RAM + stack | flash, \`small\` | instructions/pixel, \`small\` | RAM + stack, \`small\` |"
+  echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"
   for t in "${targets[@]}"; do
     k=$t.f32 s=$t.small
     total=$((fig[$k.ram_bytes] + fig[$k.stack_bytes]))
-    echo "| \`$t\` (${board[$t]}) | ${float[$t]} |$(cells "$k" ipp flash ram stack) $(n $total) |$(cells "$s" flash ipp)"
+    small_total=$((fig[$s.ram_bytes] + fig[$s.stack_bytes]))
+    echo "| \`$t\` (${board[$t]}) | ${float[$t]} |$(cells "$k" ipp flash ram stack) $(n $total) |$(cells "$s" flash ipp) $(n $small_total) |"
+  done
+  for k in m7.f32:m7.small m4card:m4cardsmall; do
+    case $k in
+      m7.*) a=m7.f32 s=m7.small label="\`thumbv7em-none-eabihf\`, \`-C target-cpu=cortex-m7\` (MPS2-AN500, Cortex-M7)" fl="FPU (f32, f64)" ;;
+      *) a=$m4.card s=$m4.cardsmall label="\`thumbv7em-none-eabihf\` (MPS2-AN386, Cortex-M4F), the card's constants" fl="FPU (f32)" ;;
+    esac
+    total=$((fig[$a.ram_bytes] + fig[$a.stack_bytes]))
+    small_total=$((fig[$s.ram_bytes] + fig[$s.stack_bytes]))
+    echo "| $label | $fl |$(cells "$a" ipp flash ram stack) $(n $total) |$(cells "$s" flash ipp) $(n $small_total) |"
   done
   echo
-  budget=$((1024 + scanline))
-  echo "Targets (issue 13): flash <= 12 KB, RAM + stack <= 1 KB + one scanline ($(n $budget) bytes),"
-  echo "and on the Cortex-M4F <= 1,500 instructions per pixel with the listing's constants and"
-  echo "<= 1,000 with the card's:"
+  echo "The first four rows use the listing's constants; \`thumbv6m-none-eabi\` and"
+  echo "\`riscv32imac-unknown-none-elf\` are built with the firmware's \`compact\` feature (qemu.sh's"
+  echo "default there: less flash for a few more instructions, docs/footprint-history.md)."
   echo
+  echo "### Issue 13's targets"
+  echo
+  echo "minray in \`f32\` with only its primitives, speed profile (\`opt-level = 3\`): flash <= 12 KB"
+  echo "(12,288 bytes) on the four boards, RAM (data + bss + stack peak) <= 1 KB plus the"
+  echo "${scanline}-byte row ($(n $budget) bytes), and on the Cortex-M4F <= 1,500 instructions a"
+  echo "pixel with the listing's constants and <= 1,000 with the card's."
+  echo
+  echo "| target | flash | target | RAM + stack | target |"
+  echo "|---|---:|---|---:|---|"
   for t in "${targets[@]}"; do
     k=$t.f32
     total=$((fig[$k.ram_bytes] + fig[$k.stack_bytes]))
-    flash_ok=no; ((fig[$k.flash_bytes] <= 12288)) && flash_ok=yes
-    ram_ok=no; ((total <= budget)) && ram_ok=yes
-    echo "- \`$t\`: flash $(kb "${fig[$k.flash_bytes]}") (met: $flash_ok), RAM + stack $(n $total) bytes (met: $ram_ok)."
+    echo "| \`$t\` | $(n "${fig[$k.flash_bytes]}") | $(met "${fig[$k.flash_bytes]}" 12288) | $(n $total) | $(met $total $budget) |"
   done
-  ipp=${fig[$m4.f32.instructions_per_pixel]}
-  ipp_ok=no; ((${ipp%.*} <= 1500)) && ipp_ok=yes
-  echo "- Cortex-M4F: $(n "${ipp%.*}") instructions per pixel (met: $ipp_ok). Where they go, measured on"
-  echo "  the M4F: primary rays alone cost $(n "${fig[$m4.card1.instructions_per_pixel]%.*}") per pixel with the card's"
-  echo "  constants and $(n "${fig[$m4.listing1.instructions_per_pixel]%.*}") with the listing's (whose \"sky\" makes every"
-  echo "  miss a far hit on a light); depth 3 costs"
-  echo "  $(n "${fig[$m4.card.instructions_per_pixel]%.*}") (card) and $(n "${fig[$m4.f32.instructions_per_pixel]%.*}") (listing). Counted on the host for the listing's"
-  echo "  scene at 128², depth 3, a pixel takes 31.6 ray-sphere tests (5 primary, 10.9 for"
-  echo "  reflected and refracted rays, 15.7 for 3.9 shadow rays) and shades 2.95 hits, 0.93 of"
-  echo "  them on a light (the sky), which cost nothing more. A test is 37 to 55 instructions"
-  echo "  in the robust f32 form (from an instruction-level QEMU trace: two dot products, the"
-  echo "  off-line vector, on a hit a square root and a division; the \"VMLA\" it uses is the"
-  echo "  non-fused multiply-accumulate, so the bytes stay the host's): about 1,300 a pixel."
-  echo "  The rest is shading: normals and light directions (a square root and a division"
-  echo "  each), surface offsets, and the calls. The shortcuts that keep every bit (lights and"
-  echo "  kd = 0 surfaces do not shade, the shadow test stops at the first sphere in the way,"
-  echo "  no secondary rays at the last level, quantisation without software rint) took the"
-  echo "  listing from 4,259 to this figure; the remaining tests are all needed for the same"
-  echo "  bytes, so 1,500 would need fewer tests per ray (a bounding structure with rigorous"
-  echo "  error bounds), which cardray does not have."
+  echo
+  listing=${fig[$m4.f32.instructions_per_pixel]} card=${fig[$m4.card.instructions_per_pixel]}
+  echo "Cortex-M4F instructions a pixel: listing $(n "${listing%.*}").${listing#*.} against 1,500"
+  echo "($(met "${listing%.*}" 1500)), card $(n "${card%.*}").${card#*.} against 1,000 ($(met "${card%.*}" 1000))."
+  echo
+  echo "### Where the instructions go (Cortex-M4F, f32)"
+  echo
+  echo "Measured by depth (the firmware bakes the depth in): depth 1 is the camera rays, the"
+  echo "shading of their hits with its shadow rays, quantisation and the row's output; each"
+  echo "further level adds one bounce of reflected and refracted rays with their shading and"
+  echo "shadow rays."
+  echo
+  echo "| | listing | card |"
+  echo "|---|---:|---:|"
+  d1=${fig[$m4.depth1.instructions_per_pixel]} d2=${fig[$m4.depth2.instructions_per_pixel]}
+  d3=${fig[$m4.f32.instructions_per_pixel]}
+  c1=${fig[$m4.card1.instructions_per_pixel]} c2=${fig[$m4.card2.instructions_per_pixel]}
+  c3=${fig[$m4.card.instructions_per_pixel]}
+  diff() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", a - b }'; }
+  # a figure with one decimal, thousands separated
+  dec() { echo "$(n "${1%.*}").${1#*.}"; }
+  echo "| primary rays (depth 1) | $(dec "$d1") | $(dec "$c1") |"
+  echo "| first bounce (depth 2 - depth 1) | $(dec "$(diff "$d2" "$d1")") | $(dec "$(diff "$c2" "$c1")") |"
+  echo "| second bounce (depth 3 - depth 2) | $(dec "$(diff "$d3" "$d2")") | $(dec "$(diff "$c3" "$c2")") |"
+  echo "| total, depth 3 | $(dec "$d3") | $(dec "$c3") |"
+  echo
+  echo "With the listing's constants a ray that misses every sphere counts as a hit on a sphere"
+  echo "behind it, about 10000 away (its \"sky\"); when that sphere is a diffuse one, the point"
+  echo "10000 away is shaded, with shadow rays and further bounces. The card's misses cost"
+  echo "nothing more. The card's primary rays alone cost $(dec "$c1") instructions a pixel"
+  if ((${c1%.*} > 1000)); then
+    echo "(5 sphere tests each, the camera ray's \`unit\`, the shading of the hits with their"
+    echo "shadow rays, quantisation and output): more than its target of 1,000 by themselves."
+  else
+    echo "(5 sphere tests each, the camera ray's \`unit\`, the shading of the hits with their"
+    echo "shadow rays, quantisation and output)."
+  fi
+  echo "Sphere tests per ray kind (counted on the host, by hand) and what each change cost:"
+  echo "the history at the end of this page."
   echo
   echo "## The Cortex-M4F's square root"
   echo
@@ -190,8 +233,8 @@ scanline=$((3 * size))
   echo "## f64 (the original program's arithmetic, soft double everywhere)"
   echo
   echo "The same scene in \`f64\` with the \`original\` hit strategy: the bytes of the original C"
-  echo "program. It fits every board (their flash is 256 KB or more), though not the 16 KB"
-  echo "budget: double-precision software arithmetic is the difference."
+  echo "program. It fits every board (their flash is 256 KB or more), though not the 12 KB"
+  echo "target: double-precision software arithmetic is the difference."
   echo
   echo "| target | instructions/pixel | flash | stack |"
   echo "|---|---:|---:|---:|"
@@ -210,7 +253,9 @@ scanline=$((3 * size))
   echo "| minray, ${size}², depth 3 | instructions/pixel | flash | RAM (data+bss) | stack |"
   echo "|---|---:|---:|---:|---:|"
   echo "| \`f32\` (listing, VSQRT.F32) |$(cells m7.f32 ipp flash ram stack)"
+  echo "| \`f32\`, \`small\` |$(cells m7.small ipp flash ram stack)"
   echo "| \`f64\` (listing, VSQRT.F64: core feature \`vsqrt-f64\`) |$(cells m7.f64 ipp flash ram stack)"
+  echo "| \`f64\`, \`small\` |$(cells m7.f64small ipp flash ram stack)"
   echo "| \`f64\` (listing, libm's \`sqrt\`: \`FEATURES=libm-sqrt\`) |$(cells m7.f64libm ipp flash ram stack)"
   echo "| \`f64\` (card, VSQRT.F64) |$(cells m7.card64 ipp flash ram stack)"
   echo "| \`f64\` on the M4F (soft double), for comparison |$(cells "$m4.f64" ipp flash ram stack)"
@@ -305,6 +350,8 @@ scanline=$((3 * size))
   echo "| bytes | symbol |"
   echo "|---:|---|"
   sort -k2 -nr <<<"$symbols" | awk '{ size = $2 + 0; $1 = ""; $2 = ""; $3 = ""; sub(/^ +/, ""); sub(/::h[0-9a-f]+$/, ""); gsub(/\$LT\$/, "<"); gsub(/\$GT\$/, ">"); gsub(/\|/, "\\|"); printf "| %d | `%s` |\n", size, $0 }'
+  echo
+  cat docs/footprint-history.md
 } >"$out.tmp"
 mv "$out.tmp" "$out"
 echo "footprint.sh: wrote $out" >&2
