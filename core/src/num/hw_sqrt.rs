@@ -9,12 +9,14 @@
 //!
 //! This module is the only `unsafe` code in cardray: Rust has no safe way to reach the
 //! instruction from `no_std` code (`f32::sqrt` lives in `std`, and `core::arch::arm` has no
-//! square root intrinsic), so it is one line of inline assembly. The `sreg` register class
-//! is not available for this target in rustc, so the value passes through a core register
-//! and `s0`, which is declared clobbered.
+//! square root intrinsic), so it is one line of inline assembly. On a single-precision FPU
+//! (the Cortex-M4F) rustc offers no floating-point register class (`sreg` needs `vfp2`),
+//! so the value passes through a core register and `s0`, which is declared clobbered; with
+//! feature `vsqrt-f64` (a double-precision FPU) it stays in the FPU's registers.
 #![allow(unsafe_code)]
 
 /// The correctly rounded square root of `x`, by the FPU.
+#[cfg(not(feature = "vsqrt-f64"))]
 #[inline]
 pub(crate) fn sqrtf(x: f32) -> f32 {
     let root: f32;
@@ -35,26 +37,45 @@ pub(crate) fn sqrtf(x: f32) -> f32 {
     root
 }
 
-/// The correctly rounded square root of `x`, by a double-precision FPU.
+/// The correctly rounded square root of `x`, by the FPU, on a CPU with a double-precision
+/// FPU (feature `vsqrt-f64`, which needs one): there the compiler knows the floating-point
+/// registers as an operand class (`vfp2`), so the value needs no moves through a core
+/// register (Cortex-M7, minray 128², listing, `f32`: 2,422.5 to 2,339.8 instructions a
+/// pixel, 248 bytes less flash).
 #[cfg(feature = "vsqrt-f64")]
 #[inline]
-pub(crate) fn sqrt(x: f64) -> f64 {
-    let bits = x.to_bits();
-    let (low, high): (u32, u32);
-    // SAFETY: as for `sqrtf`, with the scratch register `d0`: the assembly reads the two
-    // halves of `x`, writes the two halves of the root and touches no memory and no stack.
+pub(crate) fn sqrtf(x: f32) -> f32 {
+    let root: f32;
+    // SAFETY: the assembly reads `x` and writes `root`, both in floating-point registers, and
+    // sets only FPSCR's cumulative exception bits; no memory, no stack, a pure function.
     unsafe {
         core::arch::asm!(
-            "vmov d0, {lo}, {hi}",
-            "vsqrt.f64 d0, d0",
-            "vmov {low}, {high}, d0",
-            lo = in(reg) bits as u32,
-            hi = in(reg) (bits >> 32) as u32,
-            low = lateout(reg) low,
-            high = lateout(reg) high,
-            out("d0") _,
+            "vsqrt.f32 {root}, {x}",
+            x = in(sreg) x,
+            root = lateout(sreg) root,
             options(pure, nomem, nostack),
         );
     }
-    f64::from_bits(u64::from(high) << 32 | u64::from(low))
+    root
+}
+
+/// The correctly rounded square root of `x`, by a double-precision FPU. The feature needs a
+/// CPU with one, so the compiler knows its registers as an operand class (`vfp2`): no moves
+/// through core registers (Cortex-M7, minray 128², listing, `f64`: 2,189.4 to 2,071.8
+/// instructions a pixel, 184 bytes less flash).
+#[cfg(feature = "vsqrt-f64")]
+#[inline]
+pub(crate) fn sqrt(x: f64) -> f64 {
+    let root: f64;
+    // SAFETY: as for `sqrtf`: the assembly reads `x` and writes `root` in floating-point
+    // registers and touches no memory and no stack.
+    unsafe {
+        core::arch::asm!(
+            "vsqrt.f64 {root}, {x}",
+            x = in(dreg_low16) x,
+            root = lateout(dreg_low16) root,
+            options(pure, nomem, nostack),
+        );
+    }
+    root
 }
