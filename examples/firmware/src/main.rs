@@ -44,30 +44,13 @@ fn run() -> ! {
         Ok(renderer) => renderer,
         Err(_) => fail(b"the baked scene or its settings were refused"),
     };
-    let mut out = match console::Stdout::open() {
-        Some(out) => out,
-        None => fail(b"no semihosting stdout"),
-    };
-    // The PPM header, a part at a time (written here, where the stdout was opened: through a
-    // `&mut` to it, semihosting's check that its descriptor is not -1 could not be proved,
-    // and the panic-never build fails to link).
-    let (mut width, mut height) = ([0; console::DIGITS], [0; console::DIGITS]);
-    let header: [&[u8]; 5] = [
-        b"P6\n",
-        console::decimal(u64::from(WIDTH), &mut width),
-        b" ",
-        console::decimal(u64::from(HEIGHT), &mut height),
-        b"\n255\n",
-    ];
-    for part in header {
-        if out.write(part).is_err() {
-            fail(b"writing the PPM header failed");
-        }
+    if console::write_stdout(HEADER.0.get(..HEADER.1).unwrap_or(&[])).is_err() {
+        fail(b"writing the PPM header to the semihosting stdout failed");
     }
 
     let started = clock.instructions();
     let mut row = [Rgb8::new(0, 0, 0); WIDTH as usize];
-    let mut sink = PpmRows { out };
+    let mut sink = PpmRows;
     let stats = match render_rows(&renderer, &mut row, &mut sink) {
         Ok(stats) => stats,
         Err(_) => fail(b"rendering or writing a row failed"),
@@ -96,26 +79,61 @@ fn run() -> ! {
     board::exit(0)
 }
 
-/// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer).
-struct PpmRows {
-    out: console::Stdout,
-}
+/// The PPM header, `P6\n{WIDTH} {HEIGHT}\n255\n`, made at compile time: the bytes and how
+/// many of them are used.
+const HEADER: ([u8; 32], usize) = {
+    let mut bytes = [0u8; 32];
+    let mut len = 0;
+    let parts: [&[u8]; 3] = [b"P6\n", b" ", b"\n255\n"];
+    let sides = [WIDTH, HEIGHT];
+    let mut part = 0;
+    while part < parts.len() {
+        let mut i = 0;
+        while i < parts[part].len() {
+            bytes[len] = parts[part][i];
+            len += 1;
+            i += 1;
+        }
+        if part < sides.len() {
+            // The side's decimal digits, most significant first.
+            let side = sides[part];
+            let mut power = 1;
+            while power <= side / 10 {
+                power *= 10;
+            }
+            while power > 0 {
+                bytes[len] = b'0' + (side / power % 10) as u8;
+                len += 1;
+                power /= 10;
+            }
+        }
+        part += 1;
+    }
+    (bytes, len)
+};
+
+/// Rows of the picture to the PPM stream, a few pixels at a time (no second row buffer),
+/// each part through [`console::write_stdout`].
+struct PpmRows;
 
 impl ScanlineSink for PpmRows {
     type Error = ();
 
+    // Out of line: its byte buffer is on the stack only while a row is written, not under
+    // the renderer's recursion (inlined into the render loop, it sat in `run`'s frame).
+    #[inline(never)]
     fn write_scanline(&mut self, _y: u32, row: &[Rgb8]) -> Result<(), ()> {
         const PIXELS: usize = 32;
         let mut bytes = [0u8; 3 * PIXELS];
         for pixels in row.chunks(PIXELS) {
             let mut used = 0;
-            for (pixel, out) in pixels.iter().zip(bytes.chunks_exact_mut(3)) {
-                if let [r, g, b] = out {
+            for (pixel, slot) in pixels.iter().zip(bytes.chunks_exact_mut(3)) {
+                if let [r, g, b] = slot {
                     (*r, *g, *b) = (pixel.r, pixel.g, pixel.b);
                     used += 3;
                 }
             }
-            self.out.write(bytes.get(..used).ok_or(())?)?;
+            console::write_stdout(bytes.get(..used).ok_or(())?)?;
         }
         Ok(())
     }
