@@ -136,7 +136,8 @@ scanline=$((3 * size))
   echo "- **flash**: code, constants and \`.data\`'s initial values (\`llvm-size -A\`)."
   echo "- **RAM**: \`.data + .bss\`, plus the **stack**'s measured peak (painted at start-up,"
   echo "  scanned at the end). The stack holds the one row of pixels (3 x ${size} = ${scanline} bytes)"
-  echo "  and a 96-byte output buffer. The firmware prints whole counts; \`qemu.sh\` divides."
+  echo "  and, beside it rather than under the recursion, a 96-byte output buffer while a row is"
+  echo "  written out. The firmware prints whole counts; \`qemu.sh\` divides."
   echo "- Profile \`release\` is \`opt-level = 3\` with LTO; \`small\` is \`opt-level = \"s\"\`."
   echo
   echo "## minray, ${size}², depth 3, f32"
