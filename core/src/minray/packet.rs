@@ -37,7 +37,7 @@ use crate::geom::offset_point;
 use crate::output::Rgb8;
 #[cfg(target_arch = "x86_64")]
 use crate::simd::avx::{Avx2, F32x8, F64x4};
-use crate::simd::{SIMD_LANES, Simd};
+use crate::simd::{Runnable, Simd};
 use crate::{Real, Vec3};
 
 /// The most lanes of any format (`f32x8`).
@@ -65,20 +65,18 @@ fn render_row_in<R: Real>(
     y: u32,
     row: &mut [Rgb8],
 ) -> bool {
-    #[cfg(target_arch = "x86_64")]
-    if simd == Simd::Avx2
-        && let Some(avx) = Avx2::detect()
-    {
-        return avx.run(|| {
+    match simd.runnable() {
+        #[cfg(target_arch = "x86_64")]
+        Runnable::Avx2(avx) => avx.run(|| {
             row_in::<R, F64x4>(avx, tracer, camera, depth, y, row)
                 || row_in::<R, F32x8>(avx, tracer, camera, depth, y, row)
-        });
+        }),
+        Runnable::Portable => {
+            row_in::<R, f64x4>((), tracer, camera, depth, y, row)
+                || row_in::<R, f32x8>((), tracer, camera, depth, y, row)
+        }
+        Runnable::Scalar => false,
     }
-    if simd == Simd::Scalar || !SIMD_LANES {
-        return false;
-    }
-    row_in::<R, f64x4>((), tracer, camera, depth, y, row)
-        || row_in::<R, f32x8>((), tracer, camera, depth, y, row)
 }
 
 /// The most lights [`sees`] answers for at once.
@@ -105,20 +103,16 @@ fn sees_with<R: Real>(
     dirs: &[Vec3<R>; LIGHTS],
     count: usize,
 ) -> Option<u32> {
-    #[cfg(target_arch = "x86_64")]
-    if simd == Simd::Avx2
-        && let Some(avx) = Avx2::detect()
-    {
-        return avx.run(|| {
+    match simd.runnable() {
+        #[cfg(target_arch = "x86_64")]
+        Runnable::Avx2(avx) => avx.run(|| {
             sees_in::<R, F64x4>(tracer, origin, targets, dirs, count)
                 .or_else(|| sees_in::<R, F32x8>(tracer, origin, targets, dirs, count))
-        });
+        }),
+        Runnable::Portable => sees_in::<R, f64x4>(tracer, origin, targets, dirs, count)
+            .or_else(|| sees_in::<R, f32x8>(tracer, origin, targets, dirs, count)),
+        Runnable::Scalar => None,
     }
-    if simd == Simd::Scalar || !SIMD_LANES {
-        return None;
-    }
-    sees_in::<R, f64x4>(tracer, origin, targets, dirs, count)
-        .or_else(|| sees_in::<R, f32x8>(tracer, origin, targets, dirs, count))
 }
 
 /// `value` as a `T`, when `T` is the type it has.

@@ -118,6 +118,37 @@ impl Simd {
     }
 }
 
+/// A lane set as it runs here: [`Simd`] with an unsupported choice taken down to the next one
+/// (AVX2 to `Portable`, `Portable` to `Scalar`), and AVX2 with its proof. Every dispatch
+/// matches on this, so the rule is written once.
+#[cfg(feature = "simd")]
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Runnable {
+    Scalar,
+    Portable,
+    #[cfg(target_arch = "x86_64")]
+    Avx2(avx::Avx2),
+}
+
+#[cfg(feature = "simd")]
+impl Simd {
+    /// What `self` runs as on this build and CPU.
+    #[inline]
+    pub(crate) fn runnable(self) -> Runnable {
+        #[cfg(target_arch = "x86_64")]
+        if self == Self::Avx2
+            && let Some(avx) = avx::Avx2::detect()
+        {
+            return Runnable::Avx2(avx);
+        }
+        if self == Self::Scalar || !SIMD_LANES {
+            Runnable::Scalar
+        } else {
+            Runnable::Portable
+        }
+    }
+}
+
 impl fmt::Display for Simd {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())

@@ -24,8 +24,8 @@ use crate::accel::BoundingVolume;
 use crate::geom::{Aabb, Transform};
 use crate::shapes::Shape;
 #[cfg(target_arch = "x86_64")]
-use crate::simd::avx::{Avx2, F32x8, F64x4};
-use crate::simd::{SIMD_LANES, Simd};
+use crate::simd::avx::{F32x8, F64x4};
+use crate::simd::{Runnable, Simd};
 use crate::{Real, Vec3};
 
 /// `value` as a `T`, when `T` is the type it has.
@@ -84,18 +84,15 @@ fn hits_with<R: Real>(
     rays: &Rays<R>,
     open: u32,
 ) -> Option<u32> {
-    #[cfg(target_arch = "x86_64")]
-    if simd == Simd::Avx2
-        && let Some(avx) = Avx2::detect()
-    {
-        return avx.run(|| {
+    match simd.runnable() {
+        #[cfg(target_arch = "x86_64")]
+        Runnable::Avx2(avx) => avx.run(|| {
             avx2::hits_f64(object, rays, open).or_else(|| avx2::hits_f32(object, rays, open))
-        });
+        }),
+        Runnable::Portable => portable::hits_f64(object, rays, open)
+            .or_else(|| portable::hits_f32(object, rays, open)),
+        Runnable::Scalar => None,
     }
-    if simd == Simd::Scalar || !SIMD_LANES {
-        return None;
-    }
-    portable::hits_f64(object, rays, open).or_else(|| portable::hits_f32(object, rays, open))
 }
 
 /// Which of the rays `origin + t dirs[i]`, `0 <= t <= t_max[i]`, for the lanes set in `open`,
@@ -131,17 +128,15 @@ fn may_hit_with<R: Real>(
     let BoundingVolume::Box(b) = volume else {
         return None;
     };
-    #[cfg(target_arch = "x86_64")]
-    if simd == Simd::Avx2
-        && let Some(avx) = Avx2::detect()
-    {
-        return avx
-            .run(|| avx2::may_hit_f64(b, rays, open).or_else(|| avx2::may_hit_f32(b, rays, open)));
+    match simd.runnable() {
+        #[cfg(target_arch = "x86_64")]
+        Runnable::Avx2(avx) => avx
+            .run(|| avx2::may_hit_f64(b, rays, open).or_else(|| avx2::may_hit_f32(b, rays, open))),
+        Runnable::Portable => {
+            portable::may_hit_f64(b, rays, open).or_else(|| portable::may_hit_f32(b, rays, open))
+        }
+        Runnable::Scalar => None,
     }
-    if simd == Simd::Scalar || !SIMD_LANES {
-        return None;
-    }
-    portable::may_hit_f64(b, rays, open).or_else(|| portable::may_hit_f32(b, rays, open))
 }
 
 /// Lanes `shift .. shift + N` of the rays' directions (by component) and lengths.
@@ -329,7 +324,7 @@ mod portable {
     shadow_kernel!(hits_f32, may_hit_f32, f32, f32x8, 8, F32_SLACK);
 }
 
-/// The kernels in AVX registers, inlined into [`Avx2::run`]'s code compiled for AVX2.
+/// The kernels in AVX registers, inlined into [`Avx2::run`](crate::simd::avx::Avx2::run)'s code compiled for AVX2.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::*;
