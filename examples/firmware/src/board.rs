@@ -128,6 +128,11 @@ mod arch {
         }
 
         /// Instructions since [`Clock::start`] (to within one clock period).
+        ///
+        /// Never inlined: both readings are then calls of this one function, which
+        /// `scripts/firmware-profile.sh` finds by its symbol to cut the same window from
+        /// QEMU's trace (the debug information of an inlined copy can be lost to LTO).
+        #[inline(never)]
         pub(crate) fn instructions(&self) -> u64 {
             loop {
                 let before = WRAPS.load(Ordering::Relaxed);
