@@ -1,6 +1,8 @@
 //! The chart's table: one CSV line per configuration.
 
+use std::collections::HashMap;
 use std::fmt::Write as _;
+use std::path::Path;
 
 use cardray::minray;
 
@@ -96,6 +98,89 @@ pub fn csv(scene: &str, variant: Option<minray::Variant>, repeats: u32, rows: &[
     out
 }
 
+/// The columns of instructions a pixel, in the order of the board costs (`Cost::ALL[1..]`).
+pub const INSTRUCTION_COLUMNS: [&str; 3] = [
+    "m0_instructions_per_pixel",
+    "m4f_instructions_per_pixel",
+    "m7_instructions_per_pixel",
+];
+
+/// Instructions a pixel by configuration label, from the CSV of an earlier `cardray chart
+/// --qemu` run of `scene` at `size` (`--instructions-from`). QEMU's counts are exact and do
+/// not depend on the machine, so a chart can be drawn again with new host timings without
+/// an hour of emulation, as long as the firmware is the same. An error names the file and
+/// the line.
+pub fn read_instructions(
+    path: &Path,
+    scene: &str,
+    size: (u32, u32),
+) -> Result<HashMap<String, [Option<f64>; 3]>, String> {
+    let shown = path.display();
+    let mut reader = ::csv::Reader::from_path(path).map_err(|e| format!("{shown}: {e}"))?;
+    let headers = reader
+        .headers()
+        .map_err(|e| format!("{shown}: line 1: {e}"))?
+        .clone();
+    let column = |name: &str| {
+        headers
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| format!("{shown}: line 1: no column `{name}` (not a chart's CSV?)"))
+    };
+    let (scene_at, label_at, width_at, height_at) = (
+        column("scene")?,
+        column("label")?,
+        column("width")?,
+        column("height")?,
+    );
+    let counts_at = INSTRUCTION_COLUMNS.map(column);
+    let mut found = HashMap::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            let line = e.position().map_or(0, |p| p.line());
+            format!("{shown}: line {line}: {e}")
+        })?;
+        let line = record.position().map_or(0, |p| p.line());
+        let field = |at: usize| record.get(at).unwrap_or("");
+        if field(scene_at) != scene {
+            return Err(format!(
+                "{shown}: line {line}: a chart of `{}`, not `{scene}`",
+                field(scene_at)
+            ));
+        }
+        let (width, height) = (field(width_at), field(height_at));
+        if width != size.0.to_string() || height != size.1.to_string() {
+            return Err(format!(
+                "{shown}: line {line}: {width} x {height} pixels, not {} x {} (give the same --size)",
+                size.0, size.1
+            ));
+        }
+        let mut counts = [None; 3];
+        for (slot, (at, name)) in counts
+            .iter_mut()
+            .zip(counts_at.iter().zip(INSTRUCTION_COLUMNS))
+        {
+            let text = field(*at.as_ref().map_err(Clone::clone)?);
+            if text.is_empty() {
+                continue;
+            }
+            match text.parse::<f64>() {
+                Ok(v) if v.is_finite() && v > 0.0 => *slot = Some(v),
+                _ => {
+                    return Err(format!(
+                        "{shown}: line {line}: {name} `{text}` is not a positive number"
+                    ));
+                }
+            }
+        }
+        found.insert(field(label_at).to_owned(), counts);
+    }
+    if found.is_empty() {
+        return Err(format!("{shown}: no rows"));
+    }
+    Ok(found)
+}
+
 /// A CSV field, quoted when it holds a comma, a quote or a line break.
 fn quote(s: &str) -> String {
     if s.contains([',', '"', '\n']) {
@@ -111,6 +196,47 @@ mod tests {
     use crate::chart::{Config, ImageError};
     use crate::formats::{Format, Maths};
     use cardray::{Rgb8, whitted};
+
+    fn written(text: &str) -> tempfile::NamedTempFile {
+        use std::io::Write as _;
+        let mut file = tempfile::NamedTempFile::new().expect("a temporary file");
+        file.write_all(text.as_bytes()).expect("written");
+        file
+    }
+
+    const HEADER: &str = "scene,label,width,height,m0_instructions_per_pixel,\
+m4f_instructions_per_pixel,m7_instructions_per_pixel,note\n";
+
+    #[test]
+    fn instructions_are_read_back_by_label() {
+        let file = written(&format!(
+            "{HEADER}a.toml,f64 exact 1,64,40,400504.4,164725.6,7436.4,x\n\
+             a.toml,Q16 fast 1,64,40,109749.0,54203.6,,\"host cost: median of 5\"\n"
+        ));
+        let found = read_instructions(file.path(), "a.toml", (64, 40)).expect("read");
+        assert_eq!(
+            found["f64 exact 1"],
+            [Some(400_504.4), Some(164_725.6), Some(7436.4)]
+        );
+        assert_eq!(found["Q16 fast 1"], [Some(109_749.0), Some(54_203.6), None]);
+    }
+
+    #[test]
+    fn another_scene_size_or_a_bad_count_names_the_line() {
+        let file = written(&format!(
+            "{HEADER}a.toml,f64 exact 1,64,40,1.0,2.0,3.0,\nb.toml,f64 exact 2x2,64,40,1,2,3,\n"
+        ));
+        let why = read_instructions(file.path(), "a.toml", (64, 40)).expect_err("refused");
+        assert!(why.contains("line 3") && why.contains("`b.toml`"), "{why}");
+        let why = read_instructions(file.path(), "a.toml", (32, 20)).expect_err("refused");
+        assert!(why.contains("line 2") && why.contains("64 x 40"), "{why}");
+        let bad = written(&format!("{HEADER}a.toml,f64 exact 1,64,40,many,2.0,3.0,\n"));
+        let why = read_instructions(bad.path(), "a.toml", (64, 40)).expect_err("refused");
+        assert!(why.contains("line 2") && why.contains("`many`"), "{why}");
+        let other = written("scene,label\na.toml,x\n");
+        let why = read_instructions(other.path(), "a.toml", (64, 40)).expect_err("refused");
+        assert!(why.contains("line 1") && why.contains("width"), "{why}");
+    }
 
     #[test]
     fn identical_pictures_are_inf_db_in_the_csv() {

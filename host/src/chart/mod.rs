@@ -26,7 +26,7 @@ pub mod measure;
 pub mod pareto;
 pub mod plot;
 
-pub use csv::{CSV_COLUMNS, csv};
+pub use csv::{CSV_COLUMNS, INSTRUCTION_COLUMNS, csv, read_instructions};
 pub use measure::{ImageError, Measured, Picture, median, picture_size, render_config};
 pub use pareto::{mark_pareto, pareto_front};
 pub use plot::draw_chart;
@@ -55,6 +55,11 @@ pub struct ChartArgs {
     /// `f32`; minray and lecture scenes).
     #[arg(long)]
     pub qemu: bool,
+    /// Take the instructions per pixel from an earlier `--qemu` run's CSV of the same scene
+    /// and size instead of running QEMU again (the counts are exact; the firmware must be
+    /// the same): the host timings are measured afresh.
+    #[arg(long, value_name = "CSV", conflicts_with = "qemu")]
+    pub instructions_from: Option<PathBuf>,
     /// minray's constant set. Default: the scene's choice, else listing.
     #[arg(long, value_enum)]
     pub minray_variant: Option<VariantChoice>,
@@ -344,6 +349,14 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
             eprintln!("cardray chart: {s}");
         }
     };
+    let name = args.scene.file_name().map_or_else(
+        || args.scene.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    let earlier = match &args.instructions_from {
+        Some(path) => Some((path, read_instructions(path, &name, size)?)),
+        None => None,
+    };
     let firmware = if args.qemu {
         match (&any, Firmware::find()) {
             (_, Err(why)) => {
@@ -356,6 +369,8 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
             }
             (_, Ok(f)) => Ok(f),
         }
+    } else if let Some((path, _)) = &earlier {
+        Err(format!("instructions from {}", path.display()))
     } else {
         Err("run with --qemu to measure".to_owned())
     };
@@ -396,6 +411,32 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
                 row.note = format!("skipped: {why}");
             }
         }
+        if let (Some(_), Some((path, counts))) = (row.error, &earlier) {
+            let label = config.label(variant.is_some());
+            match counts.get(&label) {
+                Some(counts) => {
+                    for (slot, count) in row.cost.iter_mut().skip(1).zip(counts) {
+                        *slot = *count;
+                    }
+                    if counts.iter().any(Option::is_some) {
+                        if !row.note.is_empty() {
+                            row.note.push_str("; ");
+                        }
+                        let _ = write!(
+                            row.note,
+                            "instructions: an earlier --qemu run ({})",
+                            path.display()
+                        );
+                    }
+                }
+                None => {
+                    if !row.note.is_empty() {
+                        row.note.push_str("; ");
+                    }
+                    let _ = write!(row.note, "no instructions in {}", path.display());
+                }
+            }
+        }
         if let (Some(_), Ok(fw)) = (row.error, &firmware) {
             for (slot, cost) in Cost::ALL.into_iter().enumerate() {
                 let Some(board) = cost.board() else {
@@ -434,17 +475,13 @@ pub fn run(args: &ChartArgs) -> Result<(), String> {
     }
     mark_pareto(&mut rows);
 
-    let name = args.scene.file_name().map_or_else(
-        || args.scene.display().to_string(),
-        |n| n.to_string_lossy().into_owned(),
-    );
     let table = args
         .csv
         .as_ref()
         .map(|_| csv(&name, variant, args.repeats, &rows));
-    let qemu_note = match &firmware {
-        Ok(_) => None,
-        Err(why) => Some(why.as_str()),
+    let qemu_note = match (&firmware, &earlier) {
+        (Ok(_), _) | (_, Some(_)) => None,
+        (Err(why), None) => Some(why.as_str()),
     };
     let title = match scene {
         ChartScene::Minray(file, v) => format!(
