@@ -740,3 +740,39 @@ fn every_simd_lane_set_gives_the_scalar_bytes() {
         assert!(stderr(&out).contains("cannot run"), "{}", stderr(&out));
     }
 }
+
+#[test]
+fn chart_instructions_from_another_size_is_refused_naming_the_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("earlier.csv");
+    std::fs::write(
+        &csv,
+        "scene,label,width,height,m0_instructions_per_pixel,m4f_instructions_per_pixel,\
+         m7_instructions_per_pixel\nminray.h,f64 exact d3 (ref),64,64,249963.0,94716.0,2075.0\n",
+    )
+    .unwrap();
+    let png = dir.path().join("chart.png");
+    let out = cardray(&[
+        "chart",
+        &minray_h(),
+        "-o",
+        path_str(&png),
+        "--size",
+        "4",
+        "--repeats",
+        "1",
+        "-q",
+        "--instructions-from",
+        path_str(&csv),
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    let message = stderr(&out);
+    assert!(
+        message.contains(&format!(
+            "{}: line 2: 64 x 64 pixels, not 4 x 4",
+            csv.display()
+        )),
+        "{message}"
+    );
+    assert!(!png.exists());
+}
