@@ -11,14 +11,42 @@
 //! Each term is computed in the listing's own operation order, and the shortcuts the
 //! original does not take leave every bit as it is: `docs/renderers.md` argues each one.
 
+use core::borrow::Borrow;
+
 use super::hit_strategy::HitStrategy;
 use super::scene::Scene;
-use super::sphere::Sphere;
+use super::sphere::{Material, Sphere};
 use super::variant::RootRules;
 use crate::geom::offset_point;
 use crate::observe::minray::{Observer, SphereTest, Term};
 use crate::observe::{RayKind, Silent};
-use crate::{Real, Vec3};
+use crate::{Ray, Real, Vec3};
+
+/// Marks functions that are out of line where `f32` is computed in software (the Cortex-M0
+/// and M3, RV32IMAC) and inlined elsewhere. Out of line, their temporaries (the sphere tests',
+/// the shadow rays', each soft-float routine's arguments kept across the next call) take
+/// stack once, above the deepest `trace`, not in each level's frame: 160 to 224 bytes less at
+/// depth 3 (docs/footprint-history.md, "RAM"). With a floating-point unit, inlined, they
+/// cost fewer instructions and little stack.
+macro_rules! without_fpu_out_of_line {
+    ($($function:tt)*) => {
+        #[cfg_attr(
+            any(
+                all(target_arch = "arm", not(target_abi = "eabihf")),
+                all(target_arch = "riscv32", not(target_feature = "f"))
+            ),
+            inline(never)
+        )]
+        #[cfg_attr(
+            not(any(
+                all(target_arch = "arm", not(target_abi = "eabihf")),
+                all(target_arch = "riscv32", not(target_feature = "f"))
+            )),
+            inline
+        )]
+        $($function)*
+    };
+}
 
 /// Traces rays through a minray scene with one constant set and hit strategy, telling
 /// `observer` what it does ([`Silent`] for renders: [`crate::observe`]).
@@ -224,13 +252,26 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
     ///
     /// Recursion is bounded by `level`, which [`super::Renderer`] checks against
     /// [`crate::MAX_DEPTH`]; each level holds one frame, so the worst-case stack is `level`
-    /// frames of this function.
+    /// frames of this function (and, above the deepest, one of [`Self::arrive`]'s where it is
+    /// out of line).
     pub(crate) fn trace(&self, level: u32, origin: Vec3<R>, dir: Vec3<R>) -> Vec3<R> {
         let Some(level) = level.checked_sub(1) else {
             return Vec3::ZERO;
         };
-        let hit = self.intersect(origin, dir);
-        self.shade(level, origin, dir, hit)
+        let surface = self.arrive(level, origin, dir);
+        self.bounce(level, dir, &surface)
+    }
+
+    without_fpu_out_of_line! {
+        /// The ray's nearest hit and its [`Surface`]: all of a ray's work but its secondary
+        /// rays. Where `f32` is computed in software (the Cortex-M0 and M3, RV32IMAC), this is
+        /// out of line: the sphere tests' and shadow rays' temporaries then take stack once,
+        /// above the deepest `trace`, not in every level's frame (docs/footprint-history.md,
+        /// "RAM"); with a floating-point unit, inlined into `trace`, it costs fewer instructions.
+        fn arrive(&self, level: u32, origin: Vec3<R>, dir: Vec3<R>) -> Surface<'s, R> {
+            let hit = self.intersect(origin, dir);
+            self.surface(level, origin, dir, hit)
+        }
     }
 
     /// [`Self::trace`], told to the observer as a ray of `kind` (what every ray but a
@@ -259,19 +300,34 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
         dir: Vec3<R>,
         hit: Option<(usize, R)>,
     ) -> Vec3<R> {
+        let surface = self.surface(level, origin, dir, hit);
+        self.bounce(level, dir, &surface)
+    }
+
+    /// What the hit `hit` of the ray `origin + t * dir` gives before its secondary rays are
+    /// traced: its own colour (glow and diffuse light) and the rays that leave it.
+    #[inline]
+    fn surface(
+        &self,
+        level: u32,
+        origin: Vec3<R>,
+        dir: Vec3<R>,
+        hit: Option<(usize, R)>,
+    ) -> Surface<'s, R> {
         let Some((index, tmin)) = hit else {
             self.observer.missed(self.ambient);
-            return self.ambient;
+            return Surface::Finished(self.ambient);
         };
         let Some(sphere) = self.spheres.get(index) else {
-            return self.ambient; // unreachable: `intersect` returns indices into `spheres`
+            // unreachable: `intersect` returns indices into `spheres`
+            return Surface::Finished(self.ambient);
         };
         let m = &sphere.material;
         let glow = Vec3::ZERO.add_scaled(m.emission, sphere.colour);
         if m.diffuse == R::ZERO && m.specular == R::ZERO && m.transmission == R::ZERO {
             // minray's lights: nothing below depends on the hit point (see `inner`).
             self.observer.glow(index, glow);
-            return glow;
+            return Surface::Finished(glow);
         }
         let mut eta = m.refractive_index;
         let point = origin.add_scaled(tmin, dir);
@@ -286,13 +342,7 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
             cos = -cos;
         }
         self.observer.hit(point, normal, flipped, cos, eta);
-        // Where secondary rays start: the hit point itself (the original) or the point moved
-        // a few ULPs off the surface, to the side each ray leaves from (robust).
-        let leave = |side: Vec3<R>| match self.strategy {
-            HitStrategy::Original => point,
-            HitStrategy::Robust => offset_point(point, side),
-        };
-        let outside = leave(normal);
+        let outside = self.leave(point, normal);
 
         // A surface with kd = 0 (a pure mirror or glass) adds kd * light = +-0 to a sum that
         // is not -0, which changes nothing: its shadow rays are not traced. (`light` is finite:
@@ -310,32 +360,63 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
         // `x + k * 0` is `x`: they are not made.
         if level == 0 {
             self.observer.out_of_depth();
-            return inner;
+            return Surface::Finished(inner);
         }
+        let hit = Hit {
+            point,
+            outside,
+            normal,
+            cos,
+            eta,
+        };
+        Surface::Leaving(Leaving {
+            colour: inner,
+            material: m,
+            rays: Rays::new(self, m, dir, &hit),
+        })
+    }
+
+    /// Where a secondary ray from `point` starts: the hit point itself (the original) or
+    /// the point moved a few ULPs off the surface, to the side `side` it leaves from
+    /// (robust).
+    #[inline]
+    fn leave(&self, point: Vec3<R>, side: Vec3<R>) -> Vec3<R> {
+        match self.strategy {
+            HitStrategy::Original => point,
+            HitStrategy::Robust => offset_point(point, side),
+        }
+    }
+
+    /// The colour of `surface`: its own plus `ks` times what the reflected ray sees and `kt`
+    /// times what the refracted ray sees, each traced with `level` bounces left.
+    #[inline]
+    fn bounce(&self, level: u32, dir: Vec3<R>, surface: &Surface<'s, R>) -> Vec3<R> {
+        let s = match surface {
+            Surface::Finished(colour) => return *colour,
+            Surface::Leaving(leaving) => leaving,
+        };
+        let m = s.material;
         let with_reflection = if m.specular == R::ZERO {
-            inner
+            s.colour
         } else {
-            let reflected = dir.add_scaled(R::from_i32(2) * cos, normal);
-            let seen = self.follow(RayKind::Reflected, level, outside, reflected);
+            let ray = s.rays.reflected(dir);
+            let ray: &Ray<R> = Borrow::borrow(&ray);
+            let seen = self.follow(RayKind::Reflected, level, ray.origin, ray.dir);
             self.observer.term(Term::Reflected, m.specular, seen);
-            inner.add_scaled(m.specular, seen)
+            s.colour.add_scaled(m.specular, seen)
         };
         if m.transmission == R::ZERO {
             return with_reflection;
         }
-        // Snell's law: e is cos^2 of the refracted angle; e <= 0 is total internal reflection.
-        let e = R::ONE - eta * eta * (R::ONE - cos * cos);
-        let refracted = if e > R::ZERO {
-            let bend = Vec3::ZERO.add_scaled(eta * cos - e.sqrt(), normal);
-            self.follow(
-                RayKind::Refracted,
-                level,
-                leave(normal.negated()),
-                bend.add_scaled(eta, dir),
-            )
-        } else {
-            self.observer.total_internal_reflection(e);
-            Vec3::ZERO
+        let refracted = match s.rays.refracted(self, dir) {
+            Ok(ray) => {
+                let ray: &Ray<R> = Borrow::borrow(&ray);
+                self.follow(RayKind::Refracted, level, ray.origin, ray.dir)
+            }
+            Err(e) => {
+                self.observer.total_internal_reflection(e);
+                Vec3::ZERO
+            }
         };
         self.observer
             .term(Term::Refracted, m.transmission, refracted);
@@ -343,9 +424,174 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
     }
 }
 
+/// The hit point, seen from the ray that arrives: what its secondary rays are made from.
+#[derive(Clone, Copy)]
+struct Hit<R> {
+    /// The hit point.
+    point: Vec3<R>,
+    /// Where rays leaving to the normal's side start ([`Tracer::leave`]).
+    outside: Vec3<R>,
+    /// The unit normal, facing the arriving ray.
+    normal: Vec3<R>,
+    /// `-D.N`, the cosine of the angle of incidence.
+    cos: R,
+    /// The ratio of refractive indices, inverted for a ray from inside.
+    eta: R,
+}
+
+impl<R: Real> Hit<R> {
+    /// The reflected ray of the ray along `dir`.
+    #[inline]
+    fn reflected(&self, dir: Vec3<R>) -> Ray<R> {
+        Ray::new(
+            self.outside,
+            dir.add_scaled(R::from_i32(2) * self.cos, self.normal),
+        )
+    }
+
+    /// The refracted ray (Snell's law) of the ray along `dir`, or `Err(e)` on total
+    /// internal reflection (`e`, cos^2 of the refracted angle, 0 or less).
+    #[inline]
+    fn refracted<O: Observer<R>>(
+        &self,
+        tracer: &Tracer<'_, R, O>,
+        dir: Vec3<R>,
+    ) -> Result<Ray<R>, R> {
+        let (normal, cos, eta) = (self.normal, self.cos, self.eta);
+        let e = R::ONE - eta * eta * (R::ONE - cos * cos);
+        if e > R::ZERO {
+            let bend = Vec3::ZERO.add_scaled(eta * cos - e.sqrt(), normal);
+            let origin = tracer.leave(self.point, normal.negated());
+            Ok(Ray::new(origin, bend.add_scaled(eta, dir)))
+        } else {
+            Err(e)
+        }
+    }
+}
+
+/// The secondary rays of a hit, made when the hit is shaded: where `f32` is computed in
+/// software, in [`Tracer::arrive`] (out of line), so that each level of `trace` holds the
+/// two rays and no temporaries of their making (Cortex-M0: 136 bytes a level, 168 with the
+/// rays made as they are traced).
+#[cfg(any(
+    all(target_arch = "arm", not(target_abi = "eabihf")),
+    all(target_arch = "riscv32", not(target_feature = "f"))
+))]
+#[derive(Clone, Copy)]
+struct Rays<R> {
+    /// The reflected ray (the hit's own origin and direction when `ks = 0`).
+    reflected: Ray<R>,
+    /// The refracted ray, `Err(e)` on total internal reflection (and `Err(0)` when `kt = 0`).
+    refracted: Result<Ray<R>, R>,
+}
+
+#[cfg(any(
+    all(target_arch = "arm", not(target_abi = "eabihf")),
+    all(target_arch = "riscv32", not(target_feature = "f"))
+))]
+impl<R: Real> Rays<R> {
+    #[inline]
+    fn new<O: Observer<R>>(
+        tracer: &Tracer<'_, R, O>,
+        m: &Material<R>,
+        dir: Vec3<R>,
+        hit: &Hit<R>,
+    ) -> Self {
+        Self {
+            reflected: if m.specular == R::ZERO {
+                Ray::new(hit.outside, dir)
+            } else {
+                hit.reflected(dir)
+            },
+            refracted: if m.transmission == R::ZERO {
+                Err(R::ZERO)
+            } else {
+                hit.refracted(tracer, dir)
+            },
+        }
+    }
+
+    #[inline]
+    fn reflected(&self, _dir: Vec3<R>) -> &Ray<R> {
+        &self.reflected
+    }
+
+    #[inline]
+    fn refracted<O: Observer<R>>(
+        &self,
+        _tracer: &Tracer<'_, R, O>,
+        _dir: Vec3<R>,
+    ) -> Result<&Ray<R>, R> {
+        match &self.refracted {
+            Ok(ray) => Ok(ray),
+            Err(e) => Err(*e),
+        }
+    }
+}
+
+/// The secondary rays of a hit, made as each is traced: with a floating-point unit the
+/// hit's values wait in registers while the reflected ray is traced, which costs fewer
+/// instructions than making both rays first (Cortex-M4F: 2,533.5 against 2,559.1 a pixel).
+#[cfg(not(any(
+    all(target_arch = "arm", not(target_abi = "eabihf")),
+    all(target_arch = "riscv32", not(target_feature = "f"))
+)))]
+#[derive(Clone, Copy)]
+struct Rays<R>(Hit<R>);
+
+#[cfg(not(any(
+    all(target_arch = "arm", not(target_abi = "eabihf")),
+    all(target_arch = "riscv32", not(target_feature = "f"))
+)))]
+impl<R: Real> Rays<R> {
+    #[inline]
+    fn new<O: Observer<R>>(
+        _tracer: &Tracer<'_, R, O>,
+        _m: &Material<R>,
+        _dir: Vec3<R>,
+        hit: &Hit<R>,
+    ) -> Self {
+        Self(*hit)
+    }
+
+    #[inline]
+    fn reflected(&self, dir: Vec3<R>) -> Ray<R> {
+        self.0.reflected(dir)
+    }
+
+    #[inline]
+    fn refracted<O: Observer<R>>(
+        &self,
+        tracer: &Tracer<'_, R, O>,
+        dir: Vec3<R>,
+    ) -> Result<Ray<R>, R> {
+        self.0.refracted(tracer, dir)
+    }
+}
+
+/// A hit ready for its secondary rays ([`Tracer::surface`]): only what the rays need, so
+/// that little is held across the recursion.
+#[derive(Clone, Copy)]
+enum Surface<'s, R> {
+    /// No ray leaves (a miss, a light, no level left): the colour is final.
+    Finished(Vec3<R>),
+    /// Secondary rays leave the hit.
+    Leaving(Leaving<'s, R>),
+}
+
+/// A hit's colour so far and its secondary rays.
+#[derive(Clone, Copy)]
+struct Leaving<'s, R> {
+    /// The surface's own colour: its glow plus the diffuse light (`inner`).
+    colour: Vec3<R>,
+    /// The hit's material (`ks` and `kt` weigh the rays).
+    material: &'s Material<R>,
+    /// The rays, or what they are made from.
+    rays: Rays<R>,
+}
+
 #[cfg(test)]
 mod tests {
-    use super::super::sphere::Material;
     use super::super::variant::Variant;
     use super::*;
 
