@@ -291,7 +291,8 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
     }
 
     /// The colour `trace(level + 1, origin, dir)` returns, given the ray's nearest hit
-    /// (`intersect`'s answer, found here or by a packet of rays: [`super::packet`]).
+    /// (`intersect`'s answer, found by a packet of rays: [`super::packet`]).
+    #[cfg(feature = "simd")]
     #[inline]
     pub(crate) fn shade(
         &self,
