@@ -22,32 +22,6 @@ use crate::observe::minray::{Observer, SphereTest, Term};
 use crate::observe::{RayKind, Silent};
 use crate::{Ray, Real, Vec3};
 
-/// Marks functions that are out of line where `f32` is computed in software (the Cortex-M0
-/// and M3, RV32IMAC) and inlined elsewhere. Out of line, their temporaries (the sphere tests',
-/// the shadow rays', each soft-float routine's arguments kept across the next call) take
-/// stack once, above the deepest `trace`, not in each level's frame: 160 to 224 bytes less at
-/// depth 3 (docs/footprint-history.md, "RAM"). With a floating-point unit, inlined, they
-/// cost fewer instructions and little stack.
-macro_rules! without_fpu_out_of_line {
-    ($($function:tt)*) => {
-        #[cfg_attr(
-            any(
-                all(target_arch = "arm", not(target_abi = "eabihf")),
-                all(target_arch = "riscv32", not(target_feature = "f"))
-            ),
-            inline(never)
-        )]
-        #[cfg_attr(
-            not(any(
-                all(target_arch = "arm", not(target_abi = "eabihf")),
-                all(target_arch = "riscv32", not(target_feature = "f"))
-            )),
-            inline
-        )]
-        $($function)*
-    };
-}
-
 /// Traces rays through a minray scene with one constant set and hit strategy, telling
 /// `observer` what it does ([`Silent`] for renders: [`crate::observe`]).
 #[derive(Clone, Copy, Debug)]
@@ -262,16 +236,17 @@ impl<'s, R: Real, O: Observer<R>> Tracer<'s, R, O> {
         self.bounce(level, dir, &surface)
     }
 
-    without_fpu_out_of_line! {
-        /// The ray's nearest hit and its [`Surface`]: all of a ray's work but its secondary
-        /// rays. Where `f32` is computed in software (the Cortex-M0 and M3, RV32IMAC), this is
-        /// out of line: the sphere tests' and shadow rays' temporaries then take stack once,
-        /// above the deepest `trace`, not in every level's frame (docs/footprint-history.md,
-        /// "RAM"); with a floating-point unit, inlined into `trace`, it costs fewer instructions.
-        fn arrive(&self, level: u32, origin: Vec3<R>, dir: Vec3<R>) -> Surface<'s, R> {
-            let hit = self.intersect(origin, dir);
-            self.surface(level, origin, dir, hit)
-        }
+    /// The ray's nearest hit and its [`Surface`]: all of a ray's work but its secondary
+    /// rays. Where `f32` is computed in software (the Cortex-M0 and M3, RV32IMAC), this is
+    /// out of line: the sphere tests' and shadow rays' temporaries then take stack once,
+    /// above the deepest `trace`, not in every level's frame (docs/footprint-history.md,
+    /// "RAM"); with a floating-point unit, inlined into `trace`, it costs fewer instructions.
+    // `soft_float` (core/build.rs): the Cortex-M0 and M3, RV32IMAC.
+    #[cfg_attr(soft_float, inline(never))]
+    #[cfg_attr(not(soft_float), inline)]
+    fn arrive(&self, level: u32, origin: Vec3<R>, dir: Vec3<R>) -> Surface<'s, R> {
+        let hit = self.intersect(origin, dir);
+        self.surface(level, origin, dir, hit)
     }
 
     /// [`Self::trace`], told to the observer as a ray of `kind` (what every ray but a
@@ -474,10 +449,7 @@ impl<R: Real> Hit<R> {
 /// software, in [`Tracer::arrive`] (out of line), so that each level of `trace` holds the
 /// two rays and no temporaries of their making (Cortex-M0: 136 bytes a level, 168 with the
 /// rays made as they are traced).
-#[cfg(any(
-    all(target_arch = "arm", not(target_abi = "eabihf")),
-    all(target_arch = "riscv32", not(target_feature = "f"))
-))]
+#[cfg(soft_float)]
 #[derive(Clone, Copy)]
 struct Rays<R> {
     /// The reflected ray (the hit's own origin and direction when `ks = 0`).
@@ -486,10 +458,7 @@ struct Rays<R> {
     refracted: Result<Ray<R>, R>,
 }
 
-#[cfg(any(
-    all(target_arch = "arm", not(target_abi = "eabihf")),
-    all(target_arch = "riscv32", not(target_feature = "f"))
-))]
+#[cfg(soft_float)]
 impl<R: Real> Rays<R> {
     #[inline]
     fn new<O: Observer<R>>(
@@ -533,17 +502,11 @@ impl<R: Real> Rays<R> {
 /// The secondary rays of a hit, made as each is traced: with a floating-point unit the
 /// hit's values wait in registers while the reflected ray is traced, which costs fewer
 /// instructions than making both rays first (Cortex-M4F: 2,533.5 against 2,559.1 a pixel).
-#[cfg(not(any(
-    all(target_arch = "arm", not(target_abi = "eabihf")),
-    all(target_arch = "riscv32", not(target_feature = "f"))
-)))]
+#[cfg(not(soft_float))]
 #[derive(Clone, Copy)]
 struct Rays<R>(Hit<R>);
 
-#[cfg(not(any(
-    all(target_arch = "arm", not(target_abi = "eabihf")),
-    all(target_arch = "riscv32", not(target_feature = "f"))
-)))]
+#[cfg(not(soft_float))]
 impl<R: Real> Rays<R> {
     #[inline]
     fn new<O: Observer<R>>(
