@@ -99,6 +99,16 @@ class Image:
         # Zero-sized labels (hand-written assembly): the nearest one below.
         return self.symbols[i][2] if i >= 0 else "?"
 
+    def far_jump(self, pc, text):
+        """Whether a `bl` at `pc` is a branch inside its own function, not a call: LLVM's
+        Thumb-1 code (ARMv6-M) jumps further than `b` reaches with `bl`."""
+        m = re.match(r"^bl\s+(0x[0-9a-f]+)", text)
+        if not m:
+            return False
+        to = int(m.group(1), 16)
+        i = bisect.bisect_right(self.starts, pc) - 1
+        return i >= 0 and self.symbols[i][0] < to < self.symbols[i][1]
+
     def next_address(self, pc):
         i = bisect.bisect_right(self.addresses, pc)
         return self.addresses[i] if i < len(self.addresses) else pc + 4
@@ -205,12 +215,14 @@ def instructions(args):
     # Code without debug information of this repository (compiler-builtins' soft-float and
     # integer routines, memclr) counts for the call site in this repository's code that
     # called it: the calls are followed (a call instruction, then its return address).
-    calls = {pc: image.next_address(pc) for pc, text in image.text.items() if is_call(text)}
+    calls = {pc: image.next_address(pc) for pc, text in image.text.items()
+             if is_call(text) and not image.far_jump(pc, text)}
     foreign = {pc for pc, chain in everywhere.items() if not any(f[2] for f in chain)}
     counts, after_last, before = (collections.Counter() for _ in range(3))
     # The calls being made: their return addresses, and the call instructions' addresses
     # (outermost first; a tuple, so it is a key as it is).
     started, whole, returns, sites, pending = False, 0, [], (), None
+    live = collections.Counter()  # how many times each return address is on `returns`
     for line in trace_lines(args.trace):
         if not line.startswith(b"Trace"):
             continue
@@ -218,12 +230,21 @@ def instructions(args):
         whole += 1
         if pending is not None:
             returns.append(calls[pending])
+            live[calls[pending]] += 1
             sites += (pending,)
             pending = None
         if returns and pc == returns[-1]:
             # One return ends one call, even where the caller's own call from the same
             # place is next on the stack (minray's `trace` calling itself).
-            returns.pop()
+            live[returns.pop()] -= 1
+            sites = sites[:-1]
+        elif live[pc] > 0:
+            # A return to a caller further out: the calls above it ended without passing
+            # their own return addresses (a soft-float routine's early exits on ARMv6-M).
+            while returns[-1] != pc:
+                live[returns.pop()] -= 1
+                sites = sites[:-1]
+            live[returns.pop()] -= 1
             sites = sites[:-1]
         if pc in calls:
             pending = pc
