@@ -338,14 +338,14 @@ def instructions(args):
         + "for the function of this repository that uses them.")
     out.append("")
 
-    def ranked(counter, limit, cells, share_of=None):
+    def ranked(counter, limit, cells):
         rows, rest = [], 0
         for i, (key, n) in enumerate(counter.most_common()):
             if i < limit:
                 rows.append(cells(key) + [per_pixel(n, pixels), f"{100 * n / total:.1f} %"])
             else:
                 rest += n
-        if rest and share_of is None:
+        if rest:
             rows.append(["(the rest)"] + [""] * (len(rows[0]) - 3)
                         + [per_pixel(rest, pixels), f"{100 * rest / total:.1f} %"])
         return rows
